@@ -27,3 +27,7 @@ lint:
 # what CI runs
 ci:
     bash .ci/run
+
+# fuzz one target (task, dh, urdf, plan) for SECONDS; needs nightly + cargo-fuzz (docs/reliability.md)
+fuzz TARGET SECONDS="600":
+    fuzz/run {{TARGET}} {{SECONDS}}

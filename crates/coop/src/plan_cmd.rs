@@ -85,8 +85,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     }
     let steps = match &args.steps {
         Some(steps) => {
-            if let Some(bad) = steps.iter().find(|&&n| n == 0) {
-                bail!("--steps: the number of steps N must be at least 1, got {bad}");
+            if let Some(&bad) = steps
+                .iter()
+                .find(|&&n| !(1..=coop::planner::MAX_STEPS).contains(&n))
+            {
+                bail!("--steps: {}", coop::task::steps_message(bad as i128));
             }
             steps.clone()
         }

@@ -35,10 +35,12 @@ use std::path::{Path, PathBuf};
 use coop_grasp::{CooperativeArm, CooperativeSystem, GraspError, paper_tool_from_grasp};
 use coop_kinematics::ik::Branch;
 use coop_kinematics::{
-    ArmModel, ChainSelection, JointKind, RobotFileError, RobotFileErrorKind, arm_from_dh_toml_str,
-    arm_from_urdf_str, load_robot, robots,
+    ArmModel, ChainSelection, ExactArray, JointKind, RobotFileError, RobotFileErrorKind,
+    arm_from_dh_toml_str, arm_from_urdf_str, clip_long_lines, load_robot, robots,
 };
-use coop_planner::{InitialConfiguration, Mode, Motion, PlannerSettings};
+use coop_planner::{
+    InitialConfiguration, MAX_NEWTON_ITERATIONS, MAX_STEPS, Mode, Motion, PlannerSettings,
+};
 use coop_se3::{
     Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3, rotation_from_matrix3,
 };
@@ -94,6 +96,10 @@ pub enum TaskErrorKind {
     /// The arms and grasps do not make a cooperative system (e.g. fewer than 2 arms).
     #[error(transparent)]
     Grasp(#[from] GraspError),
+    /// The file, or what it asks for, is above one of coop's limits ([`MAX_TASK_FILE_BYTES`],
+    /// [`MAX_ARMS`]).
+    #[error("{0}")]
+    TooLarge(String),
 }
 
 fn arm_suffix(arm: &Option<String>) -> String {
@@ -223,14 +229,55 @@ pub struct Task {
     pub object: Option<TaskObject>,
 }
 
+/// The largest task file coop reads: 1 MiB (a task with 64 arms is about 20 kB).
+pub const MAX_TASK_FILE_BYTES: usize = 1 << 20;
+
+/// The most arms in one task: 256. The relative errors are summed over all m (m - 1) / 2 pairs
+/// at every instant, so cost grows as m^2; the sweeps in docs/performance.md go to 64.
+pub const MAX_ARMS: usize = 256;
+
+/// The message for a number of steps outside 1..=[`MAX_STEPS`] (for the task file and `--steps`).
+pub fn steps_message(n: i128) -> String {
+    if n < 1 {
+        format!("the number of steps N must be at least 1, got {n}")
+    } else {
+        format!(
+            "the number of steps N must be at most {MAX_STEPS} (10^7), got {n}: a plan of that \
+             many steps would run for hours"
+        )
+    }
+}
+
 /// Reads and resolves a task file; robot paths are relative to its directory.
 pub fn load_task(path: &Path) -> Result<Task, TaskError> {
-    let text = std::fs::read_to_string(path).map_err(|e| TaskError {
+    let text = read_task_text(path).map_err(|kind| TaskError {
         path: path.to_owned(),
-        kind: Kind::Io(e.to_string()),
+        kind,
     })?;
     let base_dir = path.parent().unwrap_or(Path::new(""));
     Task::from_toml_str_with(&text, path, base_dir, RobotFiles::Disk)
+}
+
+/// Reads at most [`MAX_TASK_FILE_BYTES`] of UTF-8 text; a larger (or endless) file is refused
+/// without being read whole.
+fn read_task_text(path: &Path) -> Result<String, Kind> {
+    use std::io::Read;
+    let io = |e: std::io::Error| Kind::Io(e.to_string());
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut text = String::new();
+    file.take(MAX_TASK_FILE_BYTES as u64 + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    if text.len() > MAX_TASK_FILE_BYTES {
+        return Err(too_large_task());
+    }
+    Ok(text)
+}
+
+fn too_large_task() -> Kind {
+    Kind::TooLarge(format!(
+        "the file is larger than coop's limit of {MAX_TASK_FILE_BYTES} bytes (1 MiB) for a task"
+    ))
 }
 
 impl Task {
@@ -252,8 +299,11 @@ impl Task {
             path: source.to_owned(),
             kind,
         };
+        if text.len() > MAX_TASK_FILE_BYTES {
+            return Err(error(too_large_task()));
+        }
         let file: TaskFile = toml::from_str(text)
-            .map_err(|e| error(Kind::Syntax(e.to_string().trim_end().to_owned())))?;
+            .map_err(|e| error(Kind::Syntax(clip_long_lines(e.to_string().trim_end(), 160))))?;
         resolve(file, source, base_dir, robots).map_err(error)
     }
 
@@ -368,17 +418,20 @@ struct ArmSection {
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct PoseSection {
-    xyz: Option<[f64; 3]>,
-    rpy: Option<[f64; 3]>,
-    rpy_deg: Option<[f64; 3]>,
-    rotation: Option<[[f64; 3]; 3]>,
+    xyz: Option<Three>,
+    rpy: Option<Three>,
+    rpy_deg: Option<Three>,
+    rotation: Option<ExactArray<Three, 3>>,
 }
+
+/// Three numbers, no more and no fewer ([`ExactArray`] says why).
+type Three = ExactArray<f64, 3>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectSection {
     pose: Option<PoseSection>,
-    size: Option<[f64; 3]>,
+    size: Option<Three>,
 }
 
 #[derive(Deserialize)]
@@ -388,8 +441,8 @@ struct MotionSection {
     initial_master_grasp: Option<PoseSection>,
     final_master_grasp: Option<PoseSection>,
     final_object: Option<PoseSection>,
-    translation: Option<[f64; 3]>,
-    axis: Option<[f64; 3]>,
+    translation: Option<Three>,
+    axis: Option<Three>,
     angle: Option<f64>,
     angle_deg: Option<f64>,
     frame: Option<String>,
@@ -493,7 +546,7 @@ fn angle_field(
 
 impl PoseSection {
     fn resolve(&self, field: &str, arm: Option<&str>) -> Result<Isometry3<f64>, Kind> {
-        let xyz = match self.xyz {
+        let xyz = match self.xyz.map(|a| a.0) {
             Some(v) => finite3(&format!("{field}.xyz"), arm, v)?,
             None => Vector3::zeros(),
         };
@@ -515,13 +568,27 @@ impl PoseSection {
                 ),
             ));
         }
-        let rotation = if let Some(rpy) = self.rpy {
+        let rotation = if let Some(ExactArray(rpy)) = self.rpy {
             let r = finite3(&format!("{field}.rpy"), arm, rpy)?;
+            // An angle of more than a full turn in the radian field is, in practice, degrees
+            // typed into `rpy`: 90 "rad" is a valid rotation and would silently give a wrong pose.
+            if let Some(i) = (0..3).find(|&i| r[i].abs() > std::f64::consts::TAU) {
+                return Err(field_error(
+                    format!("{field}.rpy[{i}]"),
+                    arm,
+                    format!(
+                        "{} rad is more than a full turn: were degrees meant? Write `rpy_deg` for \
+                         degrees; `rpy` is in radians",
+                        r[i]
+                    ),
+                ));
+            }
             UnitQuaternion::from_euler_angles(r.x, r.y, r.z)
-        } else if let Some(rpy) = self.rpy_deg {
+        } else if let Some(ExactArray(rpy)) = self.rpy_deg {
             let r = finite3(&format!("{field}.rpy_deg"), arm, rpy)?;
             UnitQuaternion::from_euler_angles(r.x.to_radians(), r.y.to_radians(), r.z.to_radians())
-        } else if let Some(rows) = self.rotation {
+        } else if let Some(ExactArray(rows)) = self.rotation {
+            let rows = rows.map(|r| r.0);
             for (i, row) in rows.iter().enumerate() {
                 finite3(&format!("{field}.rotation[{i}]"), arm, *row)?;
             }
@@ -588,14 +655,8 @@ fn resolve(
     let mut steps = Vec::new();
     for (field, n) in task.steps.items("task.steps") {
         match usize::try_from(n) {
-            Ok(n) if n >= 1 => steps.push(n),
-            _ => {
-                return Err(field_error(
-                    field,
-                    None,
-                    format!("the number of steps N must be at least 1, got {n}"),
-                ));
-            }
+            Ok(n) if (1..=MAX_STEPS).contains(&n) => steps.push(n),
+            _ => return Err(field_error(field, None, steps_message(n.into()))),
         }
     }
     if steps.is_empty() {
@@ -618,6 +679,12 @@ fn resolve(
     let settings = planner_settings(&planner, duration)?;
 
     // [[arms]]
+    if arms.len() > MAX_ARMS {
+        return Err(Kind::TooLarge(format!(
+            "arms: the task has {} arms, above coop's limit of {MAX_ARMS}",
+            arms.len()
+        )));
+    }
     let mut cooperative_arms = Vec::with_capacity(arms.len());
     let mut task_arms: Vec<TaskArm> = Vec::with_capacity(arms.len());
     let mut initial = Vec::with_capacity(arms.len());
@@ -734,7 +801,7 @@ fn resolve(
     // [object]
     let object = match &object {
         Some(o) => {
-            let size = match o.size {
+            let size = match o.size.map(|a| a.0) {
                 Some(size) => {
                     let v = finite3("object.size", None, size)?;
                     if let Some(i) = v.iter().position(|x| *x <= 0.0) {
@@ -875,12 +942,14 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
         settings.initial_tolerance = v;
     }
     if let Some(n) = planner.newton_max_iterations {
-        settings.newton_max_iterations =
-            usize::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(|| {
+        settings.newton_max_iterations = usize::try_from(n)
+            .ok()
+            .filter(|n| (1..=MAX_NEWTON_ITERATIONS).contains(n))
+            .ok_or_else(|| {
                 field_error(
                     "planner.newton_max_iterations",
                     None,
-                    format!("must be at least 1, got {n}"),
+                    format!("must be between 1 and {MAX_NEWTON_ITERATIONS}, got {n}"),
                 )
             })?;
     }
@@ -1178,12 +1247,12 @@ fn relative_final(
     motion: &MotionSection,
     frame_initial: &Isometry3<f64>,
 ) -> Result<Isometry3<f64>, Kind> {
-    let translation = match motion.translation {
+    let translation = match motion.translation.map(|a| a.0) {
         Some(t) => finite3("motion.translation", None, t)?,
         None => Vector3::zeros(),
     };
     let angle = angle_field("motion", "angle", None, motion.angle, motion.angle_deg)?;
-    let rotation = match (motion.axis, angle) {
+    let rotation = match (motion.axis.map(|a| a.0), angle) {
         (Some(axis), Some(angle)) => {
             let axis = finite3("motion.axis", None, axis)?;
             let Some(axis) = Unit::try_new(axis, 1e-12) else {

@@ -309,7 +309,7 @@ fn bad_command_lines_are_refused() {
 
 #[test]
 fn every_bad_task_is_refused_with_its_expected_message() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_tasks");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs");
     let mut count = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
@@ -319,7 +319,14 @@ fn every_bad_task_is_refused_with_its_expected_message() {
         let expect = read(&path.with_extension("expect"));
         let stderr = failure(&coop_in(&dir, &["plan", path.to_str().unwrap()]));
         assert!(stderr.starts_with("error: "), "{stderr}");
-        for line in expect.lines().filter(|l| !l.trim().is_empty()) {
+        let file_name = path.file_name().unwrap().to_str().unwrap();
+        assert!(stderr.contains(file_name), "{stderr}");
+        // `cli-contains` lines: what the binary adds to the library's message (hints).
+        let lines = expect.lines().filter_map(|l| {
+            l.strip_prefix("contains ")
+                .or_else(|| l.strip_prefix("cli-contains "))
+        });
+        for line in lines {
             assert!(
                 stderr.contains(line.trim()),
                 "{}: expected `{line}` in:\n{stderr}",
@@ -328,7 +335,7 @@ fn every_bad_task_is_refused_with_its_expected_message() {
         }
         count += 1;
     }
-    assert!(count >= 17, "{count} bad tasks");
+    assert!(count >= 40, "{count} bad tasks");
 }
 
 #[test]

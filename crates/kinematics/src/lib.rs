@@ -25,6 +25,7 @@
 #![deny(missing_docs)]
 
 mod dh;
+mod exact_array;
 mod fk;
 pub mod ik;
 mod load;
@@ -34,9 +35,11 @@ mod step;
 mod urdf;
 
 pub use dh::{DhConvention, DhJoint, DhTable};
+pub use exact_array::ExactArray;
 pub use fk::{ArmWorkspace, Conditioning, Frame, JointVectorError};
 pub use load::{
-    ChainSelection, RobotFileError, RobotFileErrorKind, dh_table_from_toml, load_robot,
+    ChainSelection, MAX_CHAIN_JOINTS, MAX_ROBOT_FILE_BYTES, MAX_URDF_ELEMENTS, RobotFileError,
+    RobotFileErrorKind, clip_long_lines, dh_table_from_toml, load_robot,
 };
 pub use model::{
     ArmModel, ArmModelBuilder, Joint, JointKind, JointLimits, ModelError, ModelSource,

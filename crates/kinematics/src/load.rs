@@ -10,6 +10,7 @@ use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
 use crate::dh::{DhConvention, DhJoint, DhTable};
+use crate::exact_array::ExactArray;
 use crate::model::{ArmModel, JointKind, JointLimits, ModelError};
 
 /// A robot file that cannot be loaded: the file, and what is wrong where.
@@ -63,13 +64,13 @@ pub enum RobotFileErrorKind {
         tip: String,
     },
     /// The URDF tree has several roots and no base link was named.
-    #[error("the URDF has several root links ({}); name the base link", .roots.join(", "))]
+    #[error("the URDF has several root links ({}); name the base link", name_list(.roots))]
     SeveralRoots {
         /// Root links.
         roots: Vec<String>,
     },
     /// The URDF tree has several leaves below the base and no tip link was named.
-    #[error("the URDF has several leaf links ({}); name the tip link (--tip)", .leaves.join(", "))]
+    #[error("the URDF has several leaf links ({}); name the tip link (--tip)", name_list(.leaves))]
     SeveralLeaves {
         /// Leaf links.
         leaves: Vec<String>,
@@ -95,6 +96,73 @@ pub enum RobotFileErrorKind {
     /// `--base`/`--tip` given for a file that is not a URDF.
     #[error("base and tip links apply to URDF files only")]
     ChainSelectionNotApplicable,
+    /// The file, or the chain in it, is larger than coop reads: [`MAX_ROBOT_FILE_BYTES`],
+    /// [`MAX_URDF_ELEMENTS`], [`MAX_CHAIN_JOINTS`]. Such a file is a mistake or hostile; refusing
+    /// it keeps a load within a second and a few tens of MB.
+    #[error("{what}, above coop's limit of {limit}")]
+    TooLarge {
+        /// What is too large, with its size.
+        what: String,
+        /// The limit.
+        limit: String,
+    },
+}
+
+/// The largest robot file coop reads: 2 MiB. Real URDFs of serial arms are tens of kB (meshes
+/// live in their own files); whole humanoids are a few hundred kB. The XML parser needs up to
+/// about 65 bytes of memory per byte of a dense file, so this also bounds a load's memory.
+pub const MAX_ROBOT_FILE_BYTES: usize = 2 << 20;
+
+/// The most `<link>` plus `<joint>` elements coop accepts in one URDF.
+pub const MAX_URDF_ELEMENTS: usize = 10_000;
+
+/// The most joints in one arm chain (DH rows, or moving and fixed joints from base to tip).
+pub const MAX_CHAIN_JOINTS: usize = 64;
+
+/// The names joined by commas, the first eight only when there are more.
+fn name_list(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    if names.len() <= SHOWN {
+        names.join(", ")
+    } else {
+        format!(
+            "{}, ... ({} in all)",
+            names[..SHOWN].join(", "),
+            names.len()
+        )
+    }
+}
+
+/// A parser's message with every line longer than `max_chars` cut to that length and marked
+/// with `...`: TOML and XML errors quote the offending source line, which in a hostile file can
+/// be megabytes long. The task loader of the `coop` crate uses it too.
+pub fn clip_long_lines(message: &str, max_chars: usize) -> String {
+    let mut out = String::with_capacity(message.len().min(4 * max_chars));
+    for (i, line) in message.lines().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        match line.char_indices().nth(max_chars) {
+            Some((cut, _)) => {
+                out.push_str(&line[..cut]);
+                out.push_str(" ...");
+            }
+            None => out.push_str(line),
+        }
+    }
+    out
+}
+
+/// The error for a text of `len` bytes above [`MAX_ROBOT_FILE_BYTES`] (`None`: a stream that
+/// went on past the limit).
+pub(crate) fn too_large_file(len: Option<u64>) -> RobotFileErrorKind {
+    RobotFileErrorKind::TooLarge {
+        what: match len {
+            Some(len) => format!("the file has {len} bytes"),
+            None => "the file is longer".to_owned(),
+        },
+        limit: format!("{MAX_ROBOT_FILE_BYTES} bytes (2 MiB) for a robot file"),
+    }
 }
 
 fn context_suffix(context: &str) -> String {
@@ -132,8 +200,7 @@ pub fn load_robot(path: &Path, chain: &ChainSelection) -> Result<ArmModel, Robot
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let text =
-        std::fs::read_to_string(path).map_err(|e| error(RobotFileErrorKind::Io(e.to_string())))?;
+    let text = read_limited(path, MAX_ROBOT_FILE_BYTES).map_err(error)?;
     match extension.as_deref() {
         Some("toml") => {
             if chain.base_link.is_some() || chain.tip_link.is_some() {
@@ -148,10 +215,41 @@ pub fn load_robot(path: &Path, chain: &ChainSelection) -> Result<ArmModel, Robot
     }
 }
 
+/// Reads at most `limit` bytes of UTF-8 text: a larger file (or an endless one such as
+/// `/dev/zero`) is refused after `limit + 1` bytes, never read whole.
+fn read_limited(path: &Path, limit: usize) -> Result<String, RobotFileErrorKind> {
+    use std::io::Read;
+    let io = |e: std::io::Error| RobotFileErrorKind::Io(e.to_string());
+    let file = std::fs::File::open(path).map_err(io)?;
+    if let Ok(meta) = file.metadata()
+        && meta.is_file()
+        && meta.len() > limit as u64
+    {
+        return Err(too_large_file(Some(meta.len())));
+    }
+    let mut text = String::new();
+    file.take(limit as u64 + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    if text.len() > limit {
+        return Err(too_large_file(None));
+    }
+    Ok(text)
+}
+
 /// Reads a DH table from the text of a robot TOML file (format in `docs/robots.md`).
 pub fn dh_table_from_toml(text: &str) -> Result<DhTable, RobotFileErrorKind> {
-    let file: DhFile =
-        toml::from_str(text).map_err(|e| RobotFileErrorKind::Syntax(e.to_string()))?;
+    if text.len() > MAX_ROBOT_FILE_BYTES {
+        return Err(too_large_file(Some(text.len() as u64)));
+    }
+    let file: DhFile = toml::from_str(text)
+        .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(e.to_string().trim_end(), 160)))?;
+    if file.joints.len() > MAX_CHAIN_JOINTS {
+        return Err(RobotFileErrorKind::TooLarge {
+            what: format!("joints: the table has {} joints", file.joints.len()),
+            limit: format!("{MAX_CHAIN_JOINTS} joints in one arm"),
+        });
+    }
     file.into_table()
 }
 
@@ -190,9 +288,9 @@ enum ConventionField {
 #[serde(deny_unknown_fields)]
 struct PoseSection {
     #[serde(default)]
-    xyz: Option<[f64; 3]>,
-    rpy: Option<[f64; 3]>,
-    rpy_deg: Option<[f64; 3]>,
+    xyz: Option<ExactArray<f64, 3>>,
+    rpy: Option<ExactArray<f64, 3>>,
+    rpy_deg: Option<ExactArray<f64, 3>>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -278,12 +376,12 @@ impl PoseSection {
         at: &str,
         length_scale: f64,
     ) -> Result<Isometry3<f64>, RobotFileErrorKind> {
-        let xyz = self.xyz.unwrap_or([0.0; 3]);
+        let xyz = self.xyz.map_or([0.0; 3], |a| a.0);
         let mut t = [0.0; 3];
         for (i, v) in xyz.iter().enumerate() {
             t[i] = finite(format!("{at}.xyz[{i}]"), v * length_scale)?;
         }
-        let rpy = match (self.rpy, self.rpy_deg) {
+        let rpy = match (self.rpy.map(|a| a.0), self.rpy_deg.map(|a| a.0)) {
             (Some(_), Some(_)) => {
                 return Err(RobotFileErrorKind::Field {
                     field: format!("{at}.rpy"),

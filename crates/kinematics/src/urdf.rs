@@ -5,7 +5,10 @@ use std::collections::{HashMap, HashSet};
 use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
-use crate::load::{ChainSelection, RobotFileErrorKind, finite_vector};
+use crate::load::{
+    ChainSelection, MAX_CHAIN_JOINTS, MAX_ROBOT_FILE_BYTES, MAX_URDF_ELEMENTS, RobotFileErrorKind,
+    clip_long_lines, finite_vector, too_large_file,
+};
 use crate::model::{ArmModel, JointKind, JointLimits, ModelSource};
 
 /// The rotation taking `+z` to the unit vector `axis`: joint frames are turned so that every joint
@@ -34,8 +37,32 @@ pub(crate) fn arm_from_urdf(
     text: &str,
     chain: &ChainSelection,
 ) -> Result<ArmModel, RobotFileErrorKind> {
+    if text.len() > MAX_ROBOT_FILE_BYTES {
+        return Err(too_large_file(Some(text.len() as u64)));
+    }
+    // XML entity declarations are how "billion laughs" files blow up a parser; URDFs never need
+    // them, so they are refused by name before the XML parser sees the text.
+    if text.contains("<!ENTITY") {
+        return Err(RobotFileErrorKind::Syntax(
+            "URDF: the file declares XML entities (<!ENTITY ...>), which coop does not expand; \
+             write the values out"
+                .into(),
+        ));
+    }
+    // Counted in the text before parsing (an upper bound: every `<link` and `<joint` tag), so a
+    // file of a hundred thousand links is refused before the parser builds them.
+    let (links, joints) = (
+        text.matches("<link").count(),
+        text.matches("<joint").count(),
+    );
+    if links + joints > MAX_URDF_ELEMENTS {
+        return Err(RobotFileErrorKind::TooLarge {
+            what: format!("the URDF has {links} links and {joints} joints"),
+            limit: format!("{MAX_URDF_ELEMENTS} links and joints together"),
+        });
+    }
     let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| RobotFileErrorKind::Syntax(format!("URDF: {e}")))?;
+        .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
     let links: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
     let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
     let mut is_parent: HashSet<&str> = HashSet::new();
@@ -163,6 +190,15 @@ pub(crate) fn arm_from_urdf(
         }
     };
 
+    if path.len() > MAX_CHAIN_JOINTS {
+        return Err(RobotFileErrorKind::TooLarge {
+            what: format!(
+                "the chain from `{base}` to `{tip}` has {} joints",
+                path.len()
+            ),
+            limit: format!("{MAX_CHAIN_JOINTS} joints in one arm"),
+        });
+    }
     let mut builder = ArmModel::builder(&robot.name).source(ModelSource::Urdf {
         base_link: base.to_owned(),
         tip_link: tip,

@@ -428,10 +428,31 @@ impl StepVisitor for PlanCollector {
     }
 }
 
+/// The most steps N one plan takes: 10^7. At about 0.5 us per arm-step that is seconds per arm
+/// (docs/performance.md), and the open-loop error has long reached rounding level (it falls as
+/// 1/N); a larger N is a typing mistake, and refusing it keeps a run from hanging for days.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// The most Newton iterations allowed per step: 1000. Newton converges quadratically; when 20
+/// iterations do not reach the tolerance, thousands more will not either.
+pub const MAX_NEWTON_ITERATIONS: usize = 1000;
+
 fn check_settings(settings: &PlannerSettings) -> Result<(), PlanError> {
     let bad = |what: &str| Err(PlanError::Settings(what.to_owned()));
     if settings.steps == 0 {
         return bad("the number of steps must be at least 1");
+    }
+    if settings.steps > MAX_STEPS {
+        return Err(PlanError::Settings(format!(
+            "the number of steps N = {} is above the limit of {MAX_STEPS} (10^7)",
+            settings.steps
+        )));
+    }
+    if settings.newton_max_iterations > MAX_NEWTON_ITERATIONS {
+        return Err(PlanError::Settings(format!(
+            "newton_max_iterations = {} is above the limit of {MAX_NEWTON_ITERATIONS}",
+            settings.newton_max_iterations
+        )));
     }
     if !(settings.duration.is_finite() && settings.duration > 0.0) {
         return bad("the duration t_f must be a positive number of seconds");
