@@ -89,12 +89,18 @@ impl RingGeometry {
     }
 }
 
-/// Checks the arguments of [`ring_task`]: at least 2 arms, a finite radius leaving a disc of at
+/// Checks the arguments of [`ring_task`]: 2 to [`MAX_ARMS`](crate::task::MAX_ARMS) arms, a finite radius leaving a disc of at
 /// least 0.2 m, neighbouring bases at least 0.75 m apart. The message names the option at fault.
 pub fn check_ring(arms: usize, radius: Option<f64>) -> Result<RingGeometry, String> {
     if arms < 2 {
         return Err(format!(
             "--arms {arms}: a cooperative task needs at least 2 arms"
+        ));
+    }
+    if arms > crate::task::MAX_ARMS {
+        return Err(format!(
+            "--arms {arms}: a task has at most {} arms",
+            crate::task::MAX_ARMS
         ));
     }
     let g = RingGeometry::new(arms, radius);

@@ -124,6 +124,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         }
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
+        remove_stale_temporaries(dir);
         write_task_json(dir, &task, &steps, &modes)?;
     }
     let list: Vec<(usize, Mode)> = modes
@@ -341,6 +342,41 @@ fn hint(task: &Task, error: &PlanError) -> String {
 
 // ---------------------------------------------------------------------------------------------
 // Files.
+
+/// Removes the temporary files (`.<name>.<pid>.<serial>.tmp`) that runs killed mid-write left in
+/// `dir`: those whose process is gone. A process is known to be alive only where `/proc` tells
+/// (Linux); elsewhere nothing is removed, so a concurrent run's files are never touched.
+fn remove_stale_temporaries(dir: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
+            continue;
+        };
+        // `<result name>.<pid>.<serial>`: the pid is the second field from the end.
+        let mut fields = stem.rsplit('.');
+        let (Some(serial), Some(pid)) = (fields.next(), fields.next()) else {
+            continue;
+        };
+        if serial.parse::<usize>().is_err() {
+            continue;
+        }
+        if let Ok(pid) = pid.parse::<u32>()
+            && pid != std::process::id()
+            && !proc.join(pid.to_string()).exists()
+        {
+            // Best effort: a file that cannot be removed only stays where it was.
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
 
 /// A file written under a temporary name in its directory and renamed into place when complete.
 struct AtomicFile {

@@ -139,6 +139,8 @@ fn generate_writes_the_file_and_the_robot_path_relative_to_it() {
 fn generate_refuses_bad_arguments_and_names_the_option() {
     let e = failure(&coop(&["generate", "ring", "--arms", "1"]));
     assert!(e.contains("--arms 1"), "{e}");
+    let e = failure(&coop(&["generate", "ring", "--arms", "257"]));
+    assert!(e.contains("--arms 257: a task has at most 256 arms"), "{e}");
     let e = failure(&coop(&[
         "generate", "ring", "--arms", "4", "--radius", "0.9",
     ]));

@@ -490,6 +490,18 @@ fn a_run_killed_mid_write_leaves_the_old_results_whole() {
     // The N = 10 file is either the old one or a complete new one (the same bytes: plans are
     // deterministic).
     assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), old);
+    // The killed run's temporary file is left behind; the next run into the directory removes
+    // it (its process is gone) and leaves no temporary file of its own.
+    let temporaries = || {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().path().to_string_lossy().ends_with(".tmp"))
+            .count()
+    };
+    assert!(temporaries() >= 1);
+    stdout(&coop(&args[..].iter().copied().chain(["--force"]).collect::<Vec<_>>()));
+    assert_eq!(temporaries(), 0);
+    assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), old);
 }
 
 #[test]

@@ -23,6 +23,7 @@ fn kind_name(kind: &RobotFileErrorKind) -> &'static str {
         RobotFileErrorKind::JointLoop { .. } => "JointLoop",
         RobotFileErrorKind::UnsupportedJoint { .. } => "UnsupportedJoint",
         RobotFileErrorKind::ChainSelectionNotApplicable => "ChainSelectionNotApplicable",
+        RobotFileErrorKind::TooLarge { .. } => "TooLarge",
         _ => "other",
     }
 }
@@ -70,7 +71,7 @@ fn every_bad_robot_file_gives_its_expected_error() {
         );
         checked += 1;
     }
-    assert!(checked >= 20, "only {checked} bad inputs found");
+    assert!(checked >= 28, "only {checked} bad inputs found");
 }
 
 #[test]
