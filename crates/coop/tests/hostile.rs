@@ -21,7 +21,9 @@ use common::REPO;
 const ADDRESS_SPACE_BYTES: u64 = 200 * 1024 * 1024;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("hostile").join(name);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("hostile")
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -69,7 +71,10 @@ fn refused(args: &[&str]) -> (String, Duration) {
 fn assert_refused(args: &[&str], expected: &str) {
     let (stderr, elapsed) = refused(args);
     assert!(stderr.contains(expected), "coop {args:?}: {stderr}");
-    assert!(elapsed < Duration::from_secs(1), "coop {args:?} took {elapsed:?}");
+    assert!(
+        elapsed < Duration::from_secs(1),
+        "coop {args:?} took {elapsed:?}"
+    );
 }
 
 #[test]
@@ -84,7 +89,7 @@ fn a_100_mb_urdf_is_refused_unread() {
     let text = std::fs::read_to_string(format!("{REPO}/robots/rx90l.urdf")).unwrap();
     let end = text.rfind("</robot>").unwrap();
     let mut file = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
-    file.write_all(text[..end].as_bytes()).unwrap();
+    file.write_all(&text.as_bytes()[..end]).unwrap();
     let padding = format!("<!-- {} -->\n", "x".repeat(1000));
     for _ in 0..100_000 {
         file.write_all(padding.as_bytes()).unwrap();
@@ -102,7 +107,9 @@ fn a_100_mb_urdf_is_refused_unread() {
 #[test]
 fn a_urdf_of_a_hundred_thousand_links_is_refused_before_parsing() {
     let path = scratch("many-links").join("links.urdf");
-    let links: String = (0..100_000).map(|i| format!("<link name=\"{i}\"/>")).collect();
+    let links: String = (0..100_000)
+        .map(|i| format!("<link name=\"{i}\"/>"))
+        .collect();
     std::fs::write(&path, format!("<robot name=\"r\">{links}</robot>")).unwrap();
     assert!(std::fs::metadata(&path).unwrap().len() < 2 << 20);
     assert_refused(
@@ -113,8 +120,14 @@ fn a_urdf_of_a_hundred_thousand_links_is_refused_before_parsing() {
 
 #[test]
 fn an_endless_file_is_refused_after_the_limit() {
-    assert_refused(&["robot", "/dev/zero"], "the file is longer, above coop's limit");
-    assert_refused(&["plan", "/dev/zero"], "larger than coop's limit of 1048576 bytes");
+    assert_refused(
+        &["robot", "/dev/zero"],
+        "the file is longer, above coop's limit",
+    );
+    assert_refused(
+        &["plan", "/dev/zero"],
+        "larger than coop's limit of 1048576 bytes",
+    );
 }
 
 #[test]
@@ -135,7 +148,10 @@ fn deeply_nested_toml_is_refused() {
     let dir = scratch("deep-toml");
     let depth = 100_000;
     for (name, text) in [
-        ("arrays.toml", format!("a = {}{}\n", "[".repeat(depth), "]".repeat(depth))),
+        (
+            "arrays.toml",
+            format!("a = {}{}\n", "[".repeat(depth), "]".repeat(depth)),
+        ),
         (
             "tables.toml",
             format!("a = {}1{}\n", "{b = ".repeat(depth), "}".repeat(depth)),

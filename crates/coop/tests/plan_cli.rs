@@ -495,11 +495,23 @@ fn a_run_killed_mid_write_leaves_the_old_results_whole() {
     let temporaries = || {
         std::fs::read_dir(&dir)
             .unwrap()
-            .filter(|e| e.as_ref().unwrap().path().to_string_lossy().ends_with(".tmp"))
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .path()
+                    .to_string_lossy()
+                    .ends_with(".tmp")
+            })
             .count()
     };
     assert!(temporaries() >= 1);
-    stdout(&coop(&args[..].iter().copied().chain(["--force"]).collect::<Vec<_>>()));
+    stdout(&coop(
+        &args[..]
+            .iter()
+            .copied()
+            .chain(["--force"])
+            .collect::<Vec<_>>(),
+    ));
     assert_eq!(temporaries(), 0);
     assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), old);
 }

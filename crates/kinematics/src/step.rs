@@ -235,9 +235,39 @@ impl ArmModel {
         // the joint frames (the Jacobian in base axes, `Frame::BaseAligned`), and one twist is
         // rotated by `R` instead of twelve vectors by `R^T`. Built on the stack as the columns of
         // `[J | xi]`, which the solver takes as they are.
-        let [x, y, z, p] = ws.base_from_tool.columns;
-        // Fixed-size views (the dof check above makes them succeed): the columns are then an
-        // array literal the compiler writes in place, with no zeroing or copying first.
+        let [j0, j1, j2, j3, j4, j5] = self.aligned_columns(ws)?;
+        let [v, w] = rotate_to_base(ws, xi_body);
+        let mut columns = [j0, j1, j2, j3, j4, j5, [v[0], v[1], v[2], w[0], w[1], w[2]]];
+        let dq = Vector6::from(solve_columns(&mut columns)?);
+        for (qk, d) in q.iter_mut().zip(dq.iter()) {
+            *qk += d;
+        }
+        Ok(dq)
+    }
+
+    /// The 6 x 6 Jacobian in base axes about the tool origin ([`crate::Frame::BaseAligned`]),
+    /// from the joint frames of the last forward kinematics in `ws`: `diag(R, R) J_body`, with
+    /// the same singular values as the body Jacobian (`R` is a rotation). With
+    /// [`ArmModel::body_twist_in_base_axes`] it gives the step of eq. (20) without building the
+    /// body Jacobian: `J_aligned dq = diag(R, R) xi_body`.
+    pub fn base_aligned_jacobian6(&self, ws: &ArmWorkspace) -> Result<Matrix6<f64>, StepError> {
+        let columns = self.aligned_columns(ws)?;
+        Ok(Matrix6::from_fn(|r, c| columns[c][r]))
+    }
+
+    /// `diag(R, R) xi_body`, `R` the tool rotation of the last forward kinematics in `ws`.
+    pub fn body_twist_in_base_axes(&self, ws: &ArmWorkspace, xi_body: &Twist) -> Vector6<f64> {
+        let [v, w] = rotate_to_base(ws, xi_body);
+        Vector6::new(v[0], v[1], v[2], w[0], w[1], w[2])
+    }
+
+    /// The columns `[z_k x (p_tool - p_k); z_k]` (revolute) or `[z_k; 0]` (prismatic) of the
+    /// base-aligned Jacobian, from the frames in `ws`.
+    #[inline(always)]
+    fn aligned_columns(&self, ws: &ArmWorkspace) -> Result<[[f64; 6]; 6], StepError> {
+        let p = ws.base_from_tool.columns[3];
+        // Fixed-size views (they fail only for n != 6): the columns are then an array literal
+        // the compiler writes in place, with no zeroing or copying first.
         let (Ok(frames), Ok(links)) = (
             <&[_; 6]>::try_from(&ws.base_from_joint[..]),
             <&[_; 6]>::try_from(&self.links[..]),
@@ -261,29 +291,29 @@ impl ArmModel {
                 JointKind::Prismatic => [a[0], a[1], a[2], 0.0, 0.0, 0.0],
             }
         };
-        let rotate = |v: &Vector3<f64>| {
-            let mut out = [0.0; 3];
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = x[i] * v.x + y[i] * v.y + z[i] * v.z;
-            }
-            out
-        };
-        let [v, w] = [rotate(&xi_body.v), rotate(&xi_body.w)];
-        let mut columns = [
+        Ok([
             jacobian_column(&frames[0], links[0].1),
             jacobian_column(&frames[1], links[1].1),
             jacobian_column(&frames[2], links[2].1),
             jacobian_column(&frames[3], links[3].1),
             jacobian_column(&frames[4], links[4].1),
             jacobian_column(&frames[5], links[5].1),
-            [v[0], v[1], v[2], w[0], w[1], w[2]],
-        ];
-        let dq = Vector6::from(solve_columns(&mut columns)?);
-        for (qk, d) in q.iter_mut().zip(dq.iter()) {
-            *qk += d;
-        }
-        Ok(dq)
+        ])
     }
+}
+
+/// `[R v, R w]` for the body twist `[v; w]`, `R` the tool rotation in `ws`.
+#[inline(always)]
+fn rotate_to_base(ws: &ArmWorkspace, xi_body: &Twist) -> [[f64; 3]; 2] {
+    let [x, y, z, _] = ws.base_from_tool.columns;
+    let rotate = |v: &Vector3<f64>| {
+        let mut out = [0.0; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = x[i] * v.x + y[i] * v.y + z[i] * v.z;
+        }
+        out
+    };
+    [rotate(&xi_body.v), rotate(&xi_body.w)]
 }
 
 #[cfg(test)]

@@ -41,24 +41,14 @@ pub struct StepMetrics {
 }
 
 /// Relative errors `(eps_p, eps_o)` of the tools at `world_from_tool` (one per arm, actual poses).
+///
+/// For many instants of one system, build a [`MetricsTable`] once instead.
 #[track_caller]
 pub fn relative_errors(
     system: &CooperativeSystem,
     world_from_tool: &[Isometry3<f64>],
 ) -> (f64, f64) {
-    assert_eq!(world_from_tool.len(), system.len(), "one tool pose per arm");
-    let (mut sum_p, mut sum_o) = (0.0, 0.0);
-    for (i, world_from_tool_i) in world_from_tool.iter().enumerate() {
-        let tool_i_from_world = world_from_tool_i.inverse();
-        for (j, world_from_tool_j) in world_from_tool.iter().enumerate().skip(i + 1) {
-            let actual = tool_i_from_world * world_from_tool_j;
-            let desired = system.desired_tool_from_tool(i, j);
-            sum_p += (actual.translation.vector - desired.translation.vector).norm_squared();
-            let angle = actual.rotation.angle_to(&desired.rotation);
-            sum_o += angle * angle;
-        }
-    }
-    (sum_p.sqrt(), sum_o.sqrt())
+    MetricsTable::new(system).relative_errors(world_from_tool)
 }
 
 /// All metrics of one instant: the relative errors of the actual tool poses and the master's
@@ -69,18 +59,79 @@ pub fn step_metrics(
     world_from_tool: &[Isometry3<f64>],
     desired_world_from_master_grasp: &Isometry3<f64>,
 ) -> StepMetrics {
-    let (eps_p, eps_o) = relative_errors(system, world_from_tool);
-    let master = system.master();
-    let actual = system.implied_world_from_master_grasp(master, &world_from_tool[master]);
-    StepMetrics {
-        eps_p,
-        eps_o,
-        master_position_error: (actual.translation.vector
-            - desired_world_from_master_grasp.translation.vector)
-            .norm(),
-        master_orientation_error: actual
-            .rotation
-            .angle_to(&desired_world_from_master_grasp.rotation),
+    MetricsTable::new(system).step_metrics(world_from_tool, desired_world_from_master_grasp)
+}
+
+/// What the metrics of one system need at every instant, computed once: the desired relative
+/// pose `tool_i_from_tool_j` of every pair `i < j` (constant along a plan, eq. 13) and the
+/// master's `tool_from_master_grasp`. A planner builds it before its loop, so that an instant
+/// costs only the pairs' products, no allocation.
+#[derive(Clone, Debug)]
+pub struct MetricsTable {
+    /// `desired[pair(i, j)]` for `i < j`, row by row.
+    desired: Vec<Isometry3<f64>>,
+    arms: usize,
+    master: usize,
+    master_tool_from_master_grasp: Isometry3<f64>,
+}
+
+impl MetricsTable {
+    /// The table of `system`.
+    pub fn new(system: &CooperativeSystem) -> Self {
+        let m = system.len();
+        let mut desired = Vec::with_capacity(m * m.saturating_sub(1) / 2);
+        for i in 0..m {
+            for j in i + 1..m {
+                desired.push(system.desired_tool_from_tool(i, j));
+            }
+        }
+        let master = system.master();
+        Self {
+            desired,
+            arms: m,
+            master,
+            master_tool_from_master_grasp: *system.tool_from_master_grasp(master),
+        }
+    }
+
+    /// As [`relative_errors`].
+    #[track_caller]
+    pub fn relative_errors(&self, world_from_tool: &[Isometry3<f64>]) -> (f64, f64) {
+        assert_eq!(world_from_tool.len(), self.arms, "one tool pose per arm");
+        let (mut sum_p, mut sum_o) = (0.0, 0.0);
+        let mut desired = self.desired.iter();
+        for (i, world_from_tool_i) in world_from_tool.iter().enumerate() {
+            let tool_i_from_world = world_from_tool_i.inverse();
+            for (world_from_tool_j, desired) in world_from_tool[i + 1..].iter().zip(&mut desired) {
+                let actual = tool_i_from_world * world_from_tool_j;
+                sum_p += (actual.translation.vector - desired.translation.vector).norm_squared();
+                let angle = actual.rotation.angle_to(&desired.rotation);
+                sum_o += angle * angle;
+            }
+        }
+        (sum_p.sqrt(), sum_o.sqrt())
+    }
+
+    /// As [`step_metrics`].
+    #[track_caller]
+    pub fn step_metrics(
+        &self,
+        world_from_tool: &[Isometry3<f64>],
+        desired_world_from_master_grasp: &Isometry3<f64>,
+    ) -> StepMetrics {
+        let (eps_p, eps_o) = self.relative_errors(world_from_tool);
+        // The master grasp frame implied by the master's actual tool pose.
+        let actual = world_from_tool[self.master] * self.master_tool_from_master_grasp;
+        StepMetrics {
+            eps_p,
+            eps_o,
+            master_position_error: (actual.translation.vector
+                - desired_world_from_master_grasp.translation.vector)
+                .norm(),
+            master_orientation_error: actual
+                .rotation
+                .angle_to(&desired_world_from_master_grasp.rotation),
+        }
     }
 }
 

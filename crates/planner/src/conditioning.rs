@@ -1,60 +1,200 @@
-//! Each arm's smallest singular value along a plan, at a fraction of an SVD per step.
+//! Each arm's smallest singular value along a plan, certified at every step for the price of a
+//! few hundred flops instead of an SVD.
 //!
-//! A 6 x 6 SVD costs several times the differential step itself. Weyl's inequality bounds how far
-//! singular values move when the matrix does: `|sigma_min(J) - sigma_min(J_ref)| <= |J - J_ref|_2
-//! <= |J - J_ref|_F`. So after an exact SVD of `J_ref`, every later step only measures
-//! `d = |J - J_ref|_F` (36 subtractions and multiplications) and reports the guaranteed lower bound
-//! `sigma_ref - d`; the SVD is redone when `d` exceeds `tolerance sigma_ref`, or when the bound
-//! comes within twice the singularity threshold, so every singularity decision is taken on an
-//! exact value. The reported figure is never above the true one and at most
-//! `2 tolerance sigma_ref` below it (`tolerance = 0` gives the exact SVD at every step).
+//! A 6 x 6 SVD costs about ten times the differential step itself. Along a plan the Jacobian
+//! changes a little per step, so the right singular vector `v` of `sigma_min` from the step
+//! before is nearly right again, and two cheap facts bracket the new value:
+//!
+//! - upper bound: `sigma_min(J) <= |J v|` for any unit `v` (min-max characterisation);
+//! - lower bound: `sigma_min(J) >= s` exactly when `J^T J - s^2 I` is positive definite, which a
+//!   Cholesky factorisation decides (Sylvester's law of inertia: it meets a non-positive pivot
+//!   iff an eigenvalue is `<= s^2`).
+//!
+//! A certificate takes `s = (1 - tolerance / 4) |J v|`; when the factorisation succeeds, `s` is
+//! a proved lower bound, at most `tolerance / 4` (relative) below the exact value. The same
+//! factor then gives one step of shifted inverse iteration, `v <- (J^T J - s^2 I)^-1 v`, whose
+//! shift sits just below `sigma_min^2`, so `v` stays converged (the other directions shrink by
+//! about `(tolerance / 2) sigma_min^2 / (sigma_2^2 - sigma_min^2)` per certificate). Between
+//! certificates, Weyl's inequality carries the last one forward: `sigma_min(J) >=
+//! s_ref - |J - J_ref|_F` (36 multiply-adds), reported while it stays within `tolerance` of the
+//! upper bound `|J v|`. When the factorisation fails (`v` went stale) or the bound comes within
+//! twice the singularity threshold, the exact SVD is taken instead and renews `v` and the
+//! reference: every singularity decision uses an exact value. So every reported value is a
+//! proved lower bound at most `tolerance` below the exact one.
+//!
+//! Rounding: a Cholesky factorisation that succeeds in floating point is exact for a matrix
+//! within about `6 eps |J|^2` of `J^T J - s^2 I`; that is far below the margin
+//! `(1 - (1 - tolerance)^2) sigma_min^2` wherever the bound is used (`sigma_min >= 2 min_sigma`).
+//!
+//! A step costs two 6 x 6 products with a vector (about 80 flops); a certificate adds `J^T J`, a
+//! 6 x 6 Cholesky and two triangular solves (about 300 flops). On the paper example (3 arms,
+//! default tolerance 0.02) certificates fall on 26 % of the arm-steps at N = 400, 12 % at
+//! N = 1000 and 0.4 % at N = 10^5 (313, 354, 380 in all: about one per 0.1 % of the path), and
+//! the SVD runs only at the start; an SVD every few steps made the time per step depend on N.
 
-use coop_se3::Matrix6;
+use coop_se3::{Matrix6, Vector6};
 
 /// Tracks one arm's smallest singular value of its body Jacobian.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SigmaMonitor {
-    /// The Jacobian of the last exact SVD.
+    /// Unit estimate of the right singular vector of `sigma_min`.
+    v: Vector6<f64>,
+    /// The Jacobian of the last certificate (or exact SVD) and the lower bound proved there.
     j_ref: Matrix6<f64>,
-    /// Its smallest singular value.
-    sigma_ref: f64,
+    lower_ref: f64,
 }
 
 impl SigmaMonitor {
-    /// Starts with the exact value for `j`.
-    pub(crate) fn new(j: &Matrix6<f64>) -> Self {
-        Self {
-            j_ref: *j,
-            sigma_ref: exact(j),
-        }
+    /// Starts from the exact SVD of `j`; returns the monitor and the exact `sigma_min`.
+    pub(crate) fn new(j: &Matrix6<f64>) -> (Self, f64) {
+        let (sigma, v) = exact_with_vector(j);
+        (
+            Self {
+                v,
+                j_ref: *j,
+                lower_ref: sigma,
+            },
+            sigma,
+        )
     }
 
-    /// The exact value of the last SVD.
-    pub(crate) fn reference(&self) -> f64 {
-        self.sigma_ref
-    }
-
-    /// A lower bound of `sigma_min(j)` within `2 tolerance sigma_ref` of it, exact when it comes
-    /// below `2 threshold` (see the module docs).
+    /// A certified lower bound of `sigma_min(j)`, at most `tolerance` (relative) below it; the
+    /// exact value when the bound comes below `2 threshold` or `tolerance` is 0 (see the module
+    /// docs). `tolerance` is in `[0, 1)`.
     pub(crate) fn update(&mut self, j: &Matrix6<f64>, tolerance: f64, threshold: f64) -> f64 {
-        let d = (j - self.j_ref).norm();
-        let bound = self.sigma_ref - d;
-        // A NaN goes to the exact branch too.
-        if d.is_nan() || d > tolerance * self.sigma_ref || bound < 2.0 * threshold {
-            *self = Self::new(j);
-            return self.sigma_ref;
+        if tolerance > 0.0 {
+            let upper = (j * self.v).norm();
+            // Weyl: sigma_min moves by at most |J - J_ref|_2 <= |J - J_ref|_F, so the bound
+            // proved at J_ref still holds, loosened by that distance; it is kept while it is
+            // within the tolerance of the upper bound (a NaN fails the comparisons).
+            let weyl = self.lower_ref - (j - self.j_ref).norm();
+            if weyl >= (1.0 - tolerance) * upper && weyl >= 2.0 * threshold {
+                return weyl;
+            }
+            // A new certificate, a quarter of the tolerance below the upper bound, so that
+            // Weyl's bound from it lasts for the next steps.
+            let lower = upper * (1.0 - 0.25 * tolerance);
+            if lower >= 2.0 * threshold
+                && let Some(l) = cholesky6(&gram_lower(j, lower * lower))
+            {
+                let w = cholesky6_solve(&l, &self.v);
+                let norm = w.norm();
+                if norm.is_finite() && norm > 0.0 {
+                    self.v = w / norm;
+                }
+                self.j_ref = *j;
+                self.lower_ref = lower;
+                return lower;
+            }
         }
-        bound
+        let (sigma, v) = exact_with_vector(j);
+        self.v = v;
+        self.j_ref = *j;
+        self.lower_ref = sigma;
+        sigma
     }
 }
 
-/// The exact smallest singular value (fixed-size SVD, no allocation).
+/// The exact smallest singular value (fixed-size SVD, no allocation); NaN for a matrix with a
+/// non-finite entry.
 pub(crate) fn exact(j: &Matrix6<f64>) -> f64 {
-    j.singular_values().min()
+    exact_with_vector(j).0
+}
+
+/// The exact smallest singular value and its unit right singular vector. The SVD's iterations
+/// are capped: nalgebra's default is unbounded, and a NaN entry would never converge.
+fn exact_with_vector(j: &Matrix6<f64>) -> (f64, Vector6<f64>) {
+    const MAX_ITERATIONS: usize = 1000;
+    if !j.iter().all(|x| x.is_finite()) {
+        return (f64::NAN, Vector6::x());
+    }
+    match j.try_svd_unordered(false, true, f64::EPSILON, MAX_ITERATIONS) {
+        Some(svd) => {
+            let k = svd.singular_values.imin();
+            let v = match svd.v_t {
+                Some(v_t) => v_t.row(k).transpose(),
+                None => Vector6::x(),
+            };
+            (svd.singular_values[k], v)
+        }
+        None => (f64::NAN, Vector6::x()),
+    }
+}
+
+/// The lower triangle of `J^T J - shift I`, row by row (`[p][q]` for `q <= p`): the dot products
+/// of `J`'s columns, which nalgebra keeps contiguous.
+#[allow(clippy::needless_range_loop)] // indices as in the formulas
+fn gram_lower(j: &Matrix6<f64>, shift: f64) -> [[f64; 6]; 6] {
+    let e = j.as_slice();
+    let mut a = [[0.0; 6]; 6];
+    for p in 0..6 {
+        for q in 0..=p {
+            let mut s = 0.0;
+            for r in 0..6 {
+                s += e[6 * p + r] * e[6 * q + r];
+            }
+            a[p][q] = s;
+        }
+        a[p][p] -= shift;
+    }
+    a
+}
+
+/// The lower Cholesky factor `L` (`a = L L^T`) of the symmetric 6 x 6 `a`, read from its lower
+/// triangle, with `1 / L_jj` stored on the diagonal; `None` when a pivot is not positive (or
+/// NaN): `a` is then not positive definite.
+#[allow(clippy::needless_range_loop)] // indices as in the formulas
+fn cholesky6(a: &[[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
+    let mut l = [[0.0; 6]; 6];
+    for j in 0..6 {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        // The diagonal keeps the pivot's reciprocal: the solves then multiply, and no division
+        // sits on their dependency chains.
+        let inverse = 1.0 / d.sqrt();
+        l[j][j] = inverse;
+        for i in j + 1..6 {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            l[i][j] = s * inverse;
+        }
+    }
+    Some(l)
+}
+
+/// Solves `L L^T x = b` with the factor of [`cholesky6`].
+#[allow(clippy::needless_range_loop)] // indices as in the formulas
+fn cholesky6_solve(l: &[[f64; 6]; 6], b: &Vector6<f64>) -> Vector6<f64> {
+    let mut y = [0.0; 6];
+    for i in 0..6 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s * l[i][i];
+    }
+    let mut x = Vector6::zeros();
+    for i in (0..6).rev() {
+        let mut s = y[i];
+        for k in i + 1..6 {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s * l[i][i];
+    }
+    x
 }
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
+
     use super::*;
 
     /// A smooth path of matrices whose smallest singular values cross and then go to 0.
@@ -72,41 +212,104 @@ mod tests {
     }
 
     #[test]
-    fn reports_a_lower_bound_within_the_tolerance_and_exact_near_the_threshold() {
-        let (tolerance, threshold) = (0.02, 1e-3);
-        let mut monitor = SigmaMonitor::new(&path(0));
-        let mut exact_steps = 0;
-        for step in 1..250 {
-            let j = path(step);
-            let reference_before = monitor.reference();
-            let reported = monitor.update(&j, tolerance, threshold);
-            let truth = exact(&j);
-            assert!(
-                reported <= truth * (1.0 + 1e-12),
-                "step {step}: {reported} > {truth}"
-            );
-            assert!(
-                reported
-                    >= truth - 2.0 * tolerance * reference_before.max(monitor.reference()) - 1e-15,
-                "step {step}"
-            );
-            if truth < 2.0 * threshold {
-                exact_steps += 1;
+    fn reports_a_certified_lower_bound_within_the_tolerance_and_exact_near_the_threshold() {
+        for tolerance in [0.02, 0.2] {
+            let threshold = 1e-3;
+            let (mut monitor, _) = SigmaMonitor::new(&path(0));
+            let (mut exact_steps, mut bounded_steps) = (0, 0);
+            for step in 1..250 {
+                let j = path(step);
+                let reported = monitor.update(&j, tolerance, threshold);
+                let truth = exact(&j);
                 assert!(
-                    (reported - truth).abs() <= 1e-12 * truth.max(1e-300),
-                    "step {step}: {reported} vs {truth}"
+                    reported <= truth * (1.0 + 1e-12),
+                    "step {step}: {reported} > {truth}"
                 );
+                assert!(
+                    reported >= truth * (1.0 - tolerance) * (1.0 - 1e-12),
+                    "step {step}: {reported} too far below {truth}"
+                );
+                if truth < 2.0 * threshold {
+                    exact_steps += 1;
+                    assert!(
+                        (reported - truth).abs() <= 1e-12 * truth.max(1e-300),
+                        "step {step}: {reported} vs {truth}"
+                    );
+                } else if reported < truth * (1.0 - 1e-9) {
+                    bounded_steps += 1;
+                }
             }
+            assert!(exact_steps > 10, "{exact_steps}");
+            assert!(bounded_steps > 100, "the bound is used: {bounded_steps}");
         }
-        assert!(exact_steps > 10);
     }
 
     #[test]
     fn zero_tolerance_is_the_exact_svd_every_step() {
-        let mut monitor = SigmaMonitor::new(&path(0));
+        let (mut monitor, first) = SigmaMonitor::new(&path(0));
+        assert_eq!(first, exact(&path(0)));
         for step in 1..50 {
             let j = path(step);
             assert_eq!(monitor.update(&j, 0.0, 0.0), exact(&j));
         }
+    }
+
+    #[test]
+    fn a_stale_vector_falls_back_to_the_exact_value() {
+        // Start on one matrix, then jump to one whose smallest direction is elsewhere: the
+        // upper bound |J v| is then far above sigma_min, the shifted factorisation fails and the
+        // exact SVD is used.
+        let a = Matrix6::from_diagonal(&Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 0.1));
+        let b = Matrix6::from_diagonal(&Vector6::new(0.2, 2.0, 3.0, 4.0, 5.0, 6.0));
+        let (mut monitor, sigma) = SigmaMonitor::new(&a);
+        assert_eq!(sigma, 0.1);
+        assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
+        // From there the cheap bounds work on b's neighbours: v was renewed. On b itself
+        // Weyl's bound (distance 0) is the exact value again; 5 % away it is too loose, and a
+        // certificate a quarter of the tolerance below |J v| = 0.21 is proved instead.
+        assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
+        let mut b2 = b;
+        b2[(0, 0)] = 0.21;
+        let reported = monitor.update(&b2, 0.02, 1e-4);
+        assert!(
+            (reported - 0.21 * (1.0 - 0.005)).abs() < 1e-12,
+            "{reported}"
+        );
+        // and Weyl's bound from that certificate serves a step 1e-4 further.
+        b2[(0, 0)] = 0.2101;
+        let reported = monitor.update(&b2, 0.02, 1e-4);
+        assert!(
+            (reported - (0.21 * 0.995 - 1e-4)).abs() < 1e-12,
+            "{reported}"
+        );
+    }
+
+    #[test]
+    fn nan_takes_the_exact_branch_and_reports_nan() {
+        let (mut monitor, _) = SigmaMonitor::new(&path(0));
+        let mut j = path(1);
+        j[(2, 3)] = f64::NAN;
+        assert!(monitor.update(&j, 0.02, 1e-4).is_nan());
+    }
+
+    #[test]
+    fn cholesky_factors_and_solves_and_refuses_indefinite_matrices() {
+        let j = path(3);
+        let a = j.tr_mul(&j);
+        let lower = gram_lower(&j, 0.0);
+        for p in 0..6 {
+            for q in 0..=p {
+                assert!((lower[p][q] - a[(p, q)]).abs() < 1e-14, "({p}, {q})");
+            }
+        }
+        let l = cholesky6(&lower).unwrap();
+        let lm = Matrix6::from_fn(|i, k| if i == k { 1.0 / l[i][i] } else { l[i][k] });
+        assert!((lm * lm.transpose() - a).norm() < 1e-12 * a.norm());
+        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, 0.0, 1.5);
+        let x = cholesky6_solve(&l, &b);
+        assert!((a * x - b).norm() < 1e-10 * b.norm());
+        let sigma = exact(&j);
+        assert!(cholesky6(&gram_lower(&j, (sigma * 1.001).powi(2))).is_none());
+        assert!(cholesky6(&gram_lower(&j, (sigma * 0.999).powi(2))).is_some());
     }
 }

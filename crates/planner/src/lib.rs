@@ -47,6 +47,7 @@
 
 #![deny(missing_docs)]
 
+mod arm;
 mod conditioning;
 
 use std::fmt;
@@ -54,11 +55,11 @@ use std::str::FromStr;
 
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::ik::{Branch, IkError, IkSettings, SphericalWristIk};
-use coop_kinematics::{ArmWorkspace, Frame, solve6};
-use coop_metrics::{MetricsSummary, StepMetrics, step_metrics};
-use coop_se3::{Isometry3, Matrix6, MotionDecomposition, Twist, log_se3};
+use coop_kinematics::{ArmWorkspace, StepError};
+use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
+use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3};
 
-use conditioning::SigmaMonitor;
+pub use arm::ArmStepper;
 
 /// How each step's differentials are formed (see the crate docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -469,6 +470,12 @@ fn check_settings(settings: &PlannerSettings) -> Result<(), PlanError> {
             )));
         }
     }
+    if settings.sigma_tolerance >= 1.0 {
+        return Err(PlanError::Settings(format!(
+            "sigma_tolerance must be below 1, got {}",
+            settings.sigma_tolerance
+        )));
+    }
     if settings.mode == Mode::Newton && settings.newton_max_iterations == 0 {
         return bad("newton_max_iterations must be at least 1");
     }
@@ -558,10 +565,6 @@ fn initial_configurations(
     Ok(configurations)
 }
 
-fn jacobian6(ws: &ArmWorkspace) -> Matrix6<f64> {
-    ws.jacobian().fixed_columns::<6>(0).into_owned()
-}
-
 /// Plans the motion: Steps 0-5 of Sec. 3.3, calling `visitor` at every instant 0..=N.
 ///
 /// Every arm must have 6 joints. Errors are typed and name the arm, the step and the figure; no
@@ -587,38 +590,29 @@ pub fn plan(
     let mut desired = motion.world_from_master_grasp(0.0);
     let mut q = initial_configurations(system, &desired, initial, settings)?;
     let initial_q = q.clone();
-    let mut workspaces: Vec<ArmWorkspace> = system
-        .arms()
-        .iter()
-        .map(|a| ArmWorkspace::new(&a.model))
-        .collect();
     let mut world_from_tool = vec![Isometry3::identity(); m];
-    let mut base_from_tool_now = vec![Isometry3::identity(); m];
     let mut sigma_min = vec![f64::INFINITY; m];
-    let mut monitors = Vec::with_capacity(m);
+    let mut arms: Vec<ArmStepper<'_>> = Vec::with_capacity(m);
     // Each arm's lowest reported value and where it was reported: the exact value there is
     // computed once, at the end.
     let mut lowest: Vec<(f64, [f64; 6])> = Vec::with_capacity(m);
     let mut summary = MetricsSummary::default();
+    let table = MetricsTable::new(system);
     let mut max_iterations = 0;
 
     // Instant 0.
     for (i, arm) in system.arms().iter().enumerate() {
-        let base_from_tool = arm
-            .model
-            .jacobian(&mut workspaces[i], &q[i], Frame::Body)
-            .map_err(|e| PlanError::Unreachable {
+        let (stepper, sigma) =
+            ArmStepper::new(&arm.model, q[i]).map_err(|e| PlanError::Unreachable {
                 arm: arm.name.clone(),
                 reason: e.to_string(),
             })?;
-        base_from_tool_now[i] = base_from_tool;
-        world_from_tool[i] = arm.world_from_base * base_from_tool;
-        let monitor = SigmaMonitor::new(&jacobian6(&workspaces[i]));
-        sigma_min[i] = monitor.reference();
-        monitors.push(monitor);
-        lowest.push((sigma_min[i], q[i]));
+        world_from_tool[i] = arm.world_from_base * stepper.base_from_tool();
+        sigma_min[i] = sigma;
+        lowest.push((sigma, q[i]));
+        arms.push(stepper);
     }
-    let metrics = step_metrics(system, &world_from_tool, &desired);
+    let metrics = table.step_metrics(&world_from_tool, &desired);
     summary.push(&metrics);
     visitor.visit(&StepView {
         step: 0,
@@ -636,21 +630,25 @@ pub fn plan(
         let tau_next = (k + 1) as f64 / n as f64;
         let next = motion.world_from_master_grasp(tau_next);
         // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi).
-        let xi_path = log_se3(&(desired.inverse() * next));
+        let xi_path = if settings.mode == Mode::OpenLoop {
+            log_se3(&(desired.inverse() * next))
+        } else {
+            Twist::zero()
+        };
         let mut step_iterations = 0;
-        for (i, arm) in system.arms().iter().enumerate() {
-            let model = &arm.model;
-            let ws = &mut workspaces[i];
-            let target = system.desired_base_from_tool(i, &next);
+        for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
             let singular = |sigma: f64| PlanError::Singular {
                 arm: arm.name.clone(),
                 step: k,
                 sigma_min: sigma,
                 threshold: settings.min_sigma,
             };
-            // ws holds FK and the body Jacobian at q[i]: from instant 0 or the previous step.
-            sigma_min[i] =
-                monitors[i].update(&jacobian6(ws), settings.sigma_tolerance, settings.min_sigma);
+            let step_error = |e: StepError| match e {
+                StepError::Singular(s) => singular(s.pivot),
+                other => PlanError::Settings(format!("arm `{}`: {other}", arm.name)),
+            };
+            // The stepper holds FK and the Jacobian at q[i]: from instant 0 or the step before.
+            sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, settings.min_sigma);
             if sigma_min[i] < lowest[i].0 {
                 lowest[i] = (sigma_min[i], q[i]);
             }
@@ -658,47 +656,48 @@ pub fn plan(
             if sigma_min[i].is_nan() || sigma_min[i] < settings.min_sigma {
                 return Err(singular(sigma_min[i]));
             }
-            let mut base_from_tool = base_from_tool_now[i];
-            let mut used = 0;
-            loop {
-                let xi: Twist = match settings.mode {
-                    Mode::OpenLoop => system.tool_twist(i, &xi_path),
-                    _ => log_se3(&(base_from_tool.inverse() * target)),
-                };
-                if settings.mode == Mode::Newton && used > 0 {
-                    if xi.norm() <= settings.newton_tolerance {
-                        break;
+            let used = match settings.mode {
+                Mode::OpenLoop => {
+                    stepper
+                        .step(&system.tool_twist(i, &xi_path))
+                        .map_err(step_error)?;
+                    0
+                }
+                Mode::ClosedLoop => {
+                    let target = system.desired_base_from_tool(i, &next);
+                    stepper
+                        .step(&stepper.residual(&target))
+                        .map_err(step_error)?;
+                    1
+                }
+                Mode::Newton => {
+                    let target = system.desired_base_from_tool(i, &next);
+                    let mut used = 0;
+                    loop {
+                        let xi = stepper.residual(&target);
+                        if used > 0 {
+                            if xi.norm() <= settings.newton_tolerance {
+                                break;
+                            }
+                            if used >= settings.newton_max_iterations {
+                                return Err(PlanError::NotConverged {
+                                    arm: arm.name.clone(),
+                                    step: k + 1,
+                                    residual: xi.norm(),
+                                    sigma_min: sigma_min[i],
+                                });
+                            }
+                        }
+                        stepper.step(&xi).map_err(step_error)?;
+                        used += 1;
                     }
-                    if used >= settings.newton_max_iterations {
-                        return Err(PlanError::NotConverged {
-                            arm: arm.name.clone(),
-                            step: k + 1,
-                            residual: xi.norm(),
-                            sigma_min: sigma_min[i],
-                        });
-                    }
+                    used
                 }
-                let dq = solve6(&jacobian6(ws), &xi.to_vector6()).map_err(|e| singular(e.pivot))?;
-                for (qj, d) in q[i].iter_mut().zip(dq.iter()) {
-                    *qj += d;
-                }
-                used += 1;
-                // One FK and Jacobian per iteration: they serve the convergence test, the metrics
-                // of the next instant and the next step.
-                base_from_tool = model
-                    .jacobian(ws, &q[i], Frame::Body)
-                    .map_err(|e| PlanError::Settings(format!("arm `{}`: {e}", arm.name)))?;
-                if settings.mode != Mode::Newton {
-                    break;
-                }
-            }
-            step_iterations = step_iterations.max(if settings.mode == Mode::OpenLoop {
-                0
-            } else {
-                used
-            });
+            };
+            step_iterations = step_iterations.max(used);
+            q[i] = *stepper.q();
             if settings.check_joint_limits {
-                for (j, (joint, &value)) in model.joints().iter().zip(&q[i]).enumerate() {
+                for (j, (joint, &value)) in arm.model.joints().iter().zip(&q[i]).enumerate() {
                     if !joint.limits.contains(value) {
                         return Err(PlanError::JointLimit {
                             arm: arm.name.clone(),
@@ -711,12 +710,11 @@ pub fn plan(
                     }
                 }
             }
-            base_from_tool_now[i] = base_from_tool;
-            world_from_tool[i] = arm.world_from_base * base_from_tool;
+            world_from_tool[i] = arm.world_from_base * stepper.base_from_tool();
         }
         max_iterations = max_iterations.max(step_iterations);
         desired = next;
-        let metrics = step_metrics(system, &world_from_tool, &desired);
+        let metrics = table.step_metrics(&world_from_tool, &desired);
         summary.push(&metrics);
         visitor.visit(&StepView {
             step: k + 1,
@@ -731,11 +729,11 @@ pub fn plan(
         });
     }
     let mut summary_sigma = Vec::with_capacity(m);
-    for (i, (arm, (_, at))) in system.arms().iter().zip(&lowest).enumerate() {
-        arm.model
-            .jacobian(&mut workspaces[i], at, Frame::Body)
-            .map_err(|e| PlanError::Settings(format!("arm `{}`: {e}", arm.name)))?;
-        summary_sigma.push(conditioning::exact(&jacobian6(&workspaces[i])));
+    for (arm, (_, at)) in system.arms().iter().zip(&lowest) {
+        summary_sigma.push(
+            ArmStepper::exact_sigma_min(&arm.model, at)
+                .map_err(|e| PlanError::Settings(format!("arm `{}`: {e}", arm.name)))?,
+        );
     }
     let master = system.master();
     Ok(RunSummary {

@@ -1,0 +1,141 @@
+//! Criterion benches of the planner's per-arm step ([`coop_planner::ArmStepper`]), for the
+//! Staubli RX-90L and the PUMA 560, in each mode as `coop_planner::plan` runs it:
+//!
+//! - `open-loop`: the conditioning check (`sigma_min`), the tool twist of eq. (18) from the
+//!   segment's twist, the solve of eq. (20), the update and the forward kinematics and Jacobian
+//!   at the new `q`;
+//! - `closed-loop`: the same with the twist from the actual to the desired tool pose
+//!   (`log(T(q)^-1 T_des)`) instead of eq. (18);
+//! - `newton-iteration`: one more iteration of the same step within an instant (no conditioning
+//!   check: that runs once per instant);
+//! - `sigma-min`: the conditioning check alone.
+//!
+//! ```text
+//! cargo bench -p coop-bench --bench arm_step
+//! ```
+//!
+//! Each arm starts at one of 64 seeded well-conditioned configurations and steps forth and back
+//! between two poses 1 mm and 0.1 deg apart, so it stays where it started.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use coop_bench::fixtures;
+use coop_kinematics::{ArmModel, robots};
+use coop_planner::ArmStepper;
+use coop_se3::{Isometry3, Twist, Vector3, transform_twist};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+const CONFIGURATIONS: usize = 64;
+const SEED: u64 = 0x00C0_0FEE;
+const SIGMA_MIN: f64 = 0.05;
+/// The planner's defaults (`PlannerSettings`).
+const SIGMA_TOLERANCE: f64 = 0.02;
+const MIN_SIGMA: f64 = 1e-4;
+
+/// A segment's twist of about the paper's N = 1000 size: 1 mm and 0.1 deg.
+fn segment() -> Twist {
+    Twist::new(
+        Vector3::new(6e-4, -5e-4, 6e-4),
+        Vector3::new(1e-3, 8e-4, -1e-3),
+    )
+}
+
+fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
+    fixtures::well_conditioned_configurations(model, CONFIGURATIONS, SEED, SIGMA_MIN)
+        .iter()
+        .map(|q| {
+            ArmStepper::new(model, std::array::from_fn(|k| q[k]))
+                .expect("a well-conditioned configuration")
+                .0
+        })
+        .collect()
+}
+
+fn arm_step(c: &mut Criterion) {
+    for (name, model) in [("rx90l", robots::rx90l()), ("puma560", robots::puma560())] {
+        let mut group = c.benchmark_group(format!("arm-step/{name}"));
+        // A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
+        let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
+        let xi = segment();
+
+        let mut arms = steppers(&model);
+        let mut k = 0usize;
+        group.bench_function("open-loop", |b| {
+            b.iter(|| {
+                let arm = &mut arms[k % CONFIGURATIONS];
+                let sign = if (k / CONFIGURATIONS).is_multiple_of(2) {
+                    1.0
+                } else {
+                    -1.0
+                };
+                k += 1;
+                let sigma = arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA);
+                let xi_tool = transform_twist(&tool_from_grasp, &(xi * sign));
+                arm.step(black_box(&xi_tool))
+                    .expect("a step 1 mm from a well-conditioned configuration");
+                sigma
+            })
+        });
+
+        // Closed loop and Newton: targets 1 mm / 0.1 deg apart around each start.
+        let mut arms = steppers(&model);
+        let targets: Vec<[Isometry3<f64>; 2]> = arms
+            .iter()
+            .map(|a| {
+                let start = *a.base_from_tool();
+                [start, start * coop_se3::exp_se3(&segment())]
+            })
+            .collect();
+        let mut k = 0usize;
+        group.bench_function("closed-loop", |b| {
+            b.iter(|| {
+                let i = k % CONFIGURATIONS;
+                let target = &targets[i][(k / CONFIGURATIONS) % 2];
+                k += 1;
+                let arm = &mut arms[i];
+                let sigma = arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA);
+                arm.step(&arm.residual(black_box(target)))
+                    .expect("a step 1 mm from a well-conditioned configuration");
+                sigma
+            })
+        });
+
+        let mut arms = steppers(&model);
+        let mut k = 0usize;
+        group.bench_function("newton-iteration", |b| {
+            b.iter(|| {
+                let i = k % CONFIGURATIONS;
+                let target = &targets[i][(k / CONFIGURATIONS) % 2];
+                k += 1;
+                let arm = &mut arms[i];
+                arm.step(&arm.residual(black_box(target)))
+                    .expect("a step 1 mm from a well-conditioned configuration");
+            })
+        });
+
+        let mut arms = steppers(&model);
+        let mut k = 0usize;
+        group.bench_function("sigma-min", |b| {
+            b.iter(|| {
+                let arm = &mut arms[k % CONFIGURATIONS];
+                k += 1;
+                arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA)
+            })
+        });
+        group.finish();
+    }
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = arm_step
+}
+criterion_main!(benches);

@@ -1,0 +1,105 @@
+//! [`ArmStepper`]: one arm's share of a plan step (Steps 3-5 of Sec. 3.3), the per-arm work of
+//! [`crate::plan`], public so that it can be measured on its own and driven from a controller.
+
+use coop_kinematics::{ArmModel, ArmWorkspace, StepError, solve6};
+use coop_se3::{Isometry3, Matrix6, Twist, log_se3};
+
+use crate::conditioning::{SigmaMonitor, exact};
+
+/// One 6-joint arm along a plan: its configuration, the forward kinematics and Jacobian there,
+/// and the running estimate of its smallest singular value.
+///
+/// Each [`ArmStepper::step`] costs one forward kinematics: the pose and Jacobian it leaves serve
+/// the metrics of the instant, the conditioning check and the solve of the next step. The
+/// Jacobian is kept in base axes about the tool origin (`diag(R, R) J_body`): it has the body
+/// Jacobian's singular values and is read straight from the joint frames.
+///
+/// ```
+/// use coop_kinematics::robots;
+/// use coop_planner::ArmStepper;
+/// use coop_se3::{Isometry3, Translation3};
+/// let model = robots::rx90l();
+/// let (mut arm, sigma) = ArmStepper::new(&model, [0.1, 0.5, 1.2, 0.2, 0.6, -0.3]).unwrap();
+/// assert!(sigma > 0.05);
+/// // Newton iterations towards a pose 1 mm above the current one.
+/// let target = Translation3::new(0.0, 0.0, 1e-3) * arm.base_from_tool();
+/// for _ in 0..3 {
+///     let xi = arm.residual(&target);
+///     arm.step(&xi).unwrap();
+/// }
+/// assert!(arm.residual(&target).norm() < 1e-12);
+/// ```
+#[derive(Clone, Debug)]
+pub struct ArmStepper<'m> {
+    model: &'m ArmModel,
+    ws: ArmWorkspace,
+    q: [f64; 6],
+    base_from_tool: Isometry3<f64>,
+    jacobian: Matrix6<f64>,
+    monitor: SigmaMonitor,
+}
+
+impl<'m> ArmStepper<'m> {
+    /// Starts at `q`: forward kinematics, Jacobian and the exact `sigma_min` there (returned).
+    pub fn new(model: &'m ArmModel, q: [f64; 6]) -> Result<(Self, f64), StepError> {
+        let mut ws = ArmWorkspace::new(model);
+        let base_from_tool = model.forward_kinematics(&mut ws, &q)?;
+        let jacobian = model.base_aligned_jacobian6(&ws)?;
+        let (monitor, sigma) = SigmaMonitor::new(&jacobian);
+        Ok((
+            Self {
+                model,
+                ws,
+                q,
+                base_from_tool,
+                jacobian,
+                monitor,
+            },
+            sigma,
+        ))
+    }
+
+    /// The exact smallest singular value of the body Jacobian at `q` (an SVD).
+    pub fn exact_sigma_min(model: &ArmModel, q: &[f64; 6]) -> Result<f64, StepError> {
+        let mut ws = ArmWorkspace::new(model);
+        model.forward_kinematics(&mut ws, q)?;
+        Ok(exact(&model.base_aligned_jacobian6(&ws)?))
+    }
+
+    /// The joint values.
+    pub fn q(&self) -> &[f64; 6] {
+        &self.q
+    }
+
+    /// The tool pose at [`ArmStepper::q`], in the arm's base frame.
+    pub fn base_from_tool(&self) -> &Isometry3<f64> {
+        &self.base_from_tool
+    }
+
+    /// `sigma_min` of the Jacobian at [`ArmStepper::q`]: a certified lower bound at most
+    /// `tolerance` (relative, in `[0, 1)`) below the exact value, exact when it comes below
+    /// `2 threshold` or with `tolerance = 0` (see `PlannerSettings::sigma_tolerance`).
+    pub fn sigma_min(&mut self, tolerance: f64, threshold: f64) -> f64 {
+        self.monitor.update(&self.jacobian, tolerance, threshold)
+    }
+
+    /// The body twist from the current tool pose to `base_from_target`,
+    /// `log(T(q)^-1 T_target)`: the closed-loop differential of eq. (14)-(15).
+    pub fn residual(&self, base_from_target: &Isometry3<f64>) -> Twist {
+        log_se3(&(self.base_from_tool.inverse() * base_from_target))
+    }
+
+    /// Eq. (20) and Step 5: solves `J_body dq = xi_body`, sets `q <- q + dq`, then runs the
+    /// forward kinematics and Jacobian at the new `q`. On a singular Jacobian nothing changes;
+    /// a non-finite result leaves the error of the joint vector check.
+    pub fn step(&mut self, xi_body: &Twist) -> Result<(), StepError> {
+        let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
+        let dq = solve6(&self.jacobian, &rhs)?;
+        for (q, d) in self.q.iter_mut().zip(dq.iter()) {
+            *q += d;
+        }
+        self.base_from_tool = self.model.forward_kinematics(&mut self.ws, &self.q)?;
+        self.jacobian = self.model.base_aligned_jacobian6(&self.ws)?;
+        Ok(())
+    }
+}
