@@ -394,6 +394,7 @@ struct PlannerSection {
     check_joint_limits: Option<bool>,
     initial_tolerance: Option<f64>,
     sigma_tolerance: Option<f64>,
+    metric_pairs: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -932,6 +933,13 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
         settings.min_sigma = v;
     }
     if let Some(v) = positive("planner.sigma_tolerance", planner.sigma_tolerance, true)? {
+        if v >= 1.0 {
+            return Err(field_error(
+                "planner.sigma_tolerance",
+                None,
+                format!("must be below 1 (a relative accuracy), got {v}"),
+            ));
+        }
         settings.sigma_tolerance = v;
     }
     if let Some(v) = positive(
@@ -952,6 +960,11 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
                     format!("must be between 1 and {MAX_NEWTON_ITERATIONS}, got {n}"),
                 )
             })?;
+    }
+    if let Some(pairs) = &planner.metric_pairs {
+        settings.metric_pairs = pairs
+            .parse()
+            .map_err(|e: String| field_error("planner.metric_pairs", None, e))?;
     }
     if let Some(check) = planner.check_joint_limits {
         settings.check_joint_limits = check;

@@ -8,6 +8,8 @@
 //!   paper's `sqrt(e_{S1,M}^2 + e_{S2,M}^2 + e_{S2,S1}^2)`.
 //! - `eps_o`, the relative-orientation error the paper mentions without formula, defined the same
 //!   way with angles: `eps_o = sqrt(sum_{i<j} angle(R_ij^actual^T R_ij^desired)^2)`.
+//! - with [`MetricPairs::Master`], both sums run over the master's `m - 1` pairs only: linear in
+//!   m for large systems, not the paper's figure for m >= 3;
 //! - the master's absolute tracking error: position distance and rotation angle between the
 //!   master grasp frame implied by the master's actual tool pose and its desired pose.
 //!
@@ -30,9 +32,9 @@ use coop_se3::Isometry3;
 /// The errors of one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepMetrics {
-    /// Relative-positioning error `eps_p` over all pairs (m).
+    /// Relative-positioning error `eps_p` over the pairs of [`MetricPairs`] (m).
     pub eps_p: f64,
-    /// Relative-orientation error `eps_o` over all pairs (rad).
+    /// Relative-orientation error `eps_o` over the pairs of [`MetricPairs`] (rad).
     pub eps_o: f64,
     /// Distance between the master grasp frame's actual and desired origins (m).
     pub master_position_error: f64,
@@ -62,52 +64,105 @@ pub fn step_metrics(
     MetricsTable::new(system).step_metrics(world_from_tool, desired_world_from_master_grasp)
 }
 
-/// What the metrics of one system need at every instant, computed once: the desired relative
-/// pose `tool_i_from_tool_j` of every pair `i < j` (constant along a plan, eq. 13) and the
-/// master's `tool_from_master_grasp`. A planner builds it before its loop, so that an instant
-/// costs only the pairs' products, no allocation.
+/// Which pairs of arms `eps_p` and `eps_o` sum over.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MetricPairs {
+    /// All `m (m - 1) / 2` pairs `i < j`: the paper's definition (for m = 3 its three pairs).
+    /// The cost per instant grows as m^2.
+    #[default]
+    All,
+    /// The `m - 1` pairs of the master with each slave: linear in m, for large systems. It
+    /// leaves out slave-slave pairs, so for m >= 3 the figures are not the paper's.
+    Master,
+}
+
+impl MetricPairs {
+    /// The name used in task files: `all` or `master`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MetricPairs::All => "all",
+            MetricPairs::Master => "master",
+        }
+    }
+}
+
+impl std::str::FromStr for MetricPairs {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "all" => Ok(MetricPairs::All),
+            "master" => Ok(MetricPairs::Master),
+            other => Err(format!(
+                "unknown metric pairs `{other}` (expected all or master)"
+            )),
+        }
+    }
+}
+
+/// What the metrics of one system need at every instant, computed once: the pairs to sum over
+/// with the desired relative pose `tool_i_from_tool_j` of each (constant along a plan, eq. 13)
+/// and the master's `tool_from_master_grasp`. A planner builds it before its loop, so that an
+/// instant costs only the pairs' products, no allocation.
 #[derive(Clone, Debug)]
 pub struct MetricsTable {
-    /// `desired[pair(i, j)]` for `i < j`, row by row.
-    desired: Vec<Isometry3<f64>>,
+    /// `(i, j, desired tool_i_from_tool_j)` for every pair summed over.
+    pairs: Vec<(usize, usize, Isometry3<f64>)>,
     arms: usize,
     master: usize,
     master_tool_from_master_grasp: Isometry3<f64>,
 }
 
 impl MetricsTable {
-    /// The table of `system`.
+    /// The table of `system` over all pairs (the paper's metrics).
     pub fn new(system: &CooperativeSystem) -> Self {
+        Self::with_pairs(system, MetricPairs::All)
+    }
+
+    /// The table of `system` over `pairs`.
+    pub fn with_pairs(system: &CooperativeSystem, pairs: MetricPairs) -> Self {
         let m = system.len();
-        let mut desired = Vec::with_capacity(m * m.saturating_sub(1) / 2);
-        for i in 0..m {
-            for j in i + 1..m {
-                desired.push(system.desired_tool_from_tool(i, j));
-            }
-        }
         let master = system.master();
+        let list: Vec<(usize, usize)> = match pairs {
+            MetricPairs::All => (0..m)
+                .flat_map(|i| (i + 1..m).map(move |j| (i, j)))
+                .collect(),
+            MetricPairs::Master => (0..m)
+                .filter(|&j| j != master)
+                .map(|j| (master.min(j), master.max(j)))
+                .collect(),
+        };
         Self {
-            desired,
+            pairs: list
+                .into_iter()
+                .map(|(i, j)| (i, j, system.desired_tool_from_tool(i, j)))
+                .collect(),
             arms: m,
             master,
             master_tool_from_master_grasp: *system.tool_from_master_grasp(master),
         }
     }
 
-    /// As [`relative_errors`].
+    /// As [`relative_errors`], over the table's pairs.
     #[track_caller]
     pub fn relative_errors(&self, world_from_tool: &[Isometry3<f64>]) -> (f64, f64) {
         assert_eq!(world_from_tool.len(), self.arms, "one tool pose per arm");
         let (mut sum_p, mut sum_o) = (0.0, 0.0);
-        let mut desired = self.desired.iter();
-        for (i, world_from_tool_i) in world_from_tool.iter().enumerate() {
-            let tool_i_from_world = world_from_tool_i.inverse();
-            for (world_from_tool_j, desired) in world_from_tool[i + 1..].iter().zip(&mut desired) {
-                let actual = tool_i_from_world * world_from_tool_j;
-                sum_p += (actual.translation.vector - desired.translation.vector).norm_squared();
-                let angle = actual.rotation.angle_to(&desired.rotation);
-                sum_o += angle * angle;
-            }
+        // Pairs come grouped by i (in order), so each tool is inverted once.
+        let mut inverted: Option<(usize, Isometry3<f64>)> = None;
+        for &(i, j, ref desired) in &self.pairs {
+            let tool_i_from_world = match inverted {
+                Some((k, inverse)) if k == i => inverse,
+                _ => {
+                    let inverse = world_from_tool[i].inverse();
+                    inverted = Some((i, inverse));
+                    inverse
+                }
+            };
+            let actual = tool_i_from_world * world_from_tool[j];
+            sum_p += (actual.translation.vector - desired.translation.vector).norm_squared();
+            let angle = actual.rotation.angle_to(&desired.rotation);
+            sum_o += angle * angle;
         }
         (sum_p.sqrt(), sum_o.sqrt())
     }
@@ -237,6 +292,38 @@ mod tests {
         tools[1] *= Isometry3::rotation(Vector3::new(0.0, 0.0, 0.01));
         let m = step_metrics(&s, &tools, &g);
         assert!((m.eps_o - 2f64.sqrt() * 0.01).abs() < 1e-12, "{m:?}");
+    }
+
+    #[test]
+    fn master_pairs_leave_out_slave_slave_pairs_and_agree_for_two_arms() {
+        let s = system(4);
+        let g = Isometry3::new(Vector3::new(0.9, 0.0, 0.2), Vector3::new(0.0, 0.0, 0.3));
+        let mut tools: Vec<_> = (0..4).map(|i| s.desired_world_from_tool(i, &g)).collect();
+        let master = MetricsTable::with_pairs(&s, MetricPairs::Master);
+        let all = MetricsTable::with_pairs(&s, MetricPairs::All);
+        // Slave 2 off by 1 mm: all pairs see it in (0, 2), (1, 2), (2, 3); master pairs in (0, 2).
+        tools[2] = Isometry3::translation(1e-3, 0.0, 0.0) * tools[2];
+        assert!((all.relative_errors(&tools).0 - 3f64.sqrt() * 1e-3).abs() < 1e-15);
+        assert!((master.relative_errors(&tools).0 - 1e-3).abs() < 1e-15);
+        // The master itself off by 1 mm: every master pair sees it.
+        tools[2] = s.desired_world_from_tool(2, &g);
+        tools[0] = Isometry3::translation(0.0, 1e-3, 0.0) * tools[0];
+        assert!((master.relative_errors(&tools).0 - 3f64.sqrt() * 1e-3).abs() < 1e-15);
+        // Two arms: one pair either way, bit for bit.
+        let s = system(2);
+        let mut tools: Vec<_> = (0..2).map(|i| s.desired_world_from_tool(i, &g)).collect();
+        tools[1] *= Isometry3::new(Vector3::new(1e-4, 0.0, 2e-4), Vector3::new(0.0, 3e-3, 0.0));
+        assert_eq!(
+            MetricsTable::with_pairs(&s, MetricPairs::Master).relative_errors(&tools),
+            MetricsTable::with_pairs(&s, MetricPairs::All).relative_errors(&tools)
+        );
+        assert_eq!("master".parse::<MetricPairs>(), Ok(MetricPairs::Master));
+        assert!(
+            "some"
+                .parse::<MetricPairs>()
+                .unwrap_err()
+                .contains("`some`")
+        );
     }
 
     #[test]

@@ -56,6 +56,7 @@ use std::str::FromStr;
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::ik::{Branch, IkError, IkSettings, SphericalWristIk};
 use coop_kinematics::{ArmWorkspace, StepError};
+pub use coop_metrics::MetricPairs;
 use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
 use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3};
 
@@ -188,11 +189,14 @@ pub struct PlannerSettings {
     pub check_joint_limits: bool,
     /// Largest residual accepted for the initial configurations.
     pub initial_tolerance: f64,
-    /// Accuracy of the per-step `sigma_min`: a guaranteed lower bound at most
-    /// `2 sigma_tolerance` (relative) below the exact value, which is used wherever `sigma_min`
+    /// Accuracy of the per-step `sigma_min`, in `[0, 1)`: a proved lower bound at most
+    /// `sigma_tolerance` (relative) below the exact value; the exact value wherever `sigma_min`
     /// comes within twice `min_sigma`. 0 computes the exact SVD at every step (several times
     /// slower); see [`StepView::sigma_min`].
     pub sigma_tolerance: f64,
+    /// The pairs of arms `eps_p` and `eps_o` sum over: all (the paper's, O(m^2) per instant) or
+    /// the master's with each slave (O(m)).
+    pub metric_pairs: MetricPairs,
 }
 
 impl Default for PlannerSettings {
@@ -207,6 +211,7 @@ impl Default for PlannerSettings {
             check_joint_limits: true,
             initial_tolerance: 1e-9,
             sigma_tolerance: 0.02,
+            metric_pairs: MetricPairs::All,
         }
     }
 }
@@ -323,9 +328,9 @@ pub struct StepView<'a> {
     pub metrics: StepMetrics,
     /// Each arm's smallest singular value of the body Jacobian where the step that led here
     /// started (at step 0: at the initial configuration): exact at step 0, wherever it comes
-    /// within twice `min_sigma`, and with `sigma_tolerance = 0`; elsewhere a guaranteed lower
-    /// bound at most `2 sigma_tolerance` (relative) below the exact value (Weyl's inequality
-    /// from the last exact SVD, `conditioning.rs`).
+    /// within twice `min_sigma`, and with `sigma_tolerance = 0`; elsewhere a proved lower bound
+    /// at most `sigma_tolerance` (relative) below the exact value (a Cholesky certificate carried
+    /// by Weyl's inequality, `conditioning.rs`).
     pub sigma_min: &'a [f64],
     /// Newton iterations used to reach this instant (the largest over the arms; 1 for the
     /// closed-loop mode, 0 for open-loop and at step 0).
@@ -355,7 +360,7 @@ pub struct RunSummary {
     /// Max, RMS and final value of every metric.
     pub metrics: MetricsSummary,
     /// Each arm's smallest `sigma_min` along the plan: the exact SVD where the per-step figure
-    /// was lowest (within `2 sigma_tolerance` of the exact minimum; exact with
+    /// was lowest (within `sigma_tolerance` of the exact minimum; exact with
     /// `sigma_tolerance = 0`).
     pub sigma_min: Vec<f64>,
     /// Largest number of Newton iterations at one instant.
@@ -597,7 +602,7 @@ pub fn plan(
     // computed once, at the end.
     let mut lowest: Vec<(f64, [f64; 6])> = Vec::with_capacity(m);
     let mut summary = MetricsSummary::default();
-    let table = MetricsTable::new(system);
+    let table = MetricsTable::with_pairs(system, settings.metric_pairs);
     let mut max_iterations = 0;
 
     // Instant 0.
