@@ -14,8 +14,9 @@
 //! cargo bench -p coop-bench --bench arm_step
 //! ```
 //!
-//! Each arm starts at one of 64 seeded well-conditioned configurations and steps forth and back
-//! between two poses 1 mm and 0.1 deg apart, so it stays where it started.
+//! Each of 64 seeded well-conditioned configurations walks a smooth path, as an arm in a plan
+//! does: 200 segments of 0.3 mm and 0.04 deg (the paper example's segments at N = 1000) one
+//! way, then 200 back, and so on; the iterations take the arms in turn.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -33,12 +34,25 @@ const SIGMA_MIN: f64 = 0.05;
 const SIGMA_TOLERANCE: f64 = 0.02;
 const MIN_SIGMA: f64 = 1e-4;
 
-/// A segment's twist of about the paper's N = 1000 size: 1 mm and 0.1 deg.
+/// A segment's twist of the paper example's size at N = 1000: 0.3 mm and 0.04 deg.
 fn segment() -> Twist {
     Twist::new(
-        Vector3::new(6e-4, -5e-4, 6e-4),
-        Vector3::new(1e-3, 8e-4, -1e-3),
+        Vector3::new(1.5e-4, -1.5e-4, 2.0e-4),
+        Vector3::new(4.0e-4, 3.0e-4, -4.5e-4),
     )
+}
+
+/// Segments one way before the path turns back.
+const LEG: usize = 200;
+
+/// The arm iteration `k` moves, and whether it goes forward (+) or back (-) on its path.
+fn arm_and_sign(k: usize) -> (usize, f64) {
+    let sign = if (k / CONFIGURATIONS / LEG).is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    };
+    (k % CONFIGURATIONS, sign)
 }
 
 fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
@@ -63,56 +77,44 @@ fn arm_step(c: &mut Criterion) {
         let mut k = 0usize;
         group.bench_function("open-loop", |b| {
             b.iter(|| {
-                let arm = &mut arms[k % CONFIGURATIONS];
-                let sign = if (k / CONFIGURATIONS).is_multiple_of(2) {
-                    1.0
-                } else {
-                    -1.0
-                };
+                let (i, sign) = arm_and_sign(k);
                 k += 1;
+                let arm = &mut arms[i];
                 let sigma = arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA);
                 let xi_tool = transform_twist(&tool_from_grasp, &(xi * sign));
                 arm.step(black_box(&xi_tool))
-                    .expect("a step 1 mm from a well-conditioned configuration");
+                    .expect("a step along a well-conditioned path");
                 sigma
             })
         });
 
-        // Closed loop and Newton: targets 1 mm / 0.1 deg apart around each start.
-        let mut arms = steppers(&model);
-        let targets: Vec<[Isometry3<f64>; 2]> = arms
-            .iter()
-            .map(|a| {
-                let start = *a.base_from_tool();
-                [start, start * coop_se3::exp_se3(&segment())]
-            })
-            .collect();
-        let mut k = 0usize;
-        group.bench_function("closed-loop", |b| {
-            b.iter(|| {
-                let i = k % CONFIGURATIONS;
-                let target = &targets[i][(k / CONFIGURATIONS) % 2];
-                k += 1;
-                let arm = &mut arms[i];
-                let sigma = arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA);
-                arm.step(&arm.residual(black_box(target)))
-                    .expect("a step 1 mm from a well-conditioned configuration");
-                sigma
-            })
-        });
-
-        let mut arms = steppers(&model);
-        let mut k = 0usize;
-        group.bench_function("newton-iteration", |b| {
-            b.iter(|| {
-                let i = k % CONFIGURATIONS;
-                let target = &targets[i][(k / CONFIGURATIONS) % 2];
-                k += 1;
-                let arm = &mut arms[i];
-                arm.step(&arm.residual(black_box(target)))
-                    .expect("a step 1 mm from a well-conditioned configuration");
-            })
-        });
+        // Closed loop and Newton: each arm's desired pose moves along the same path (one pose
+        // product per step, as eq. 14 in the plan), and the arm follows it.
+        let forward = coop_se3::exp_se3(&segment());
+        let steps = [forward, forward.inverse()];
+        for (name, check) in [("closed-loop", true), ("newton-iteration", false)] {
+            let mut arms = steppers(&model);
+            let mut targets: Vec<Isometry3<f64>> =
+                arms.iter().map(|a| *a.base_from_tool()).collect();
+            let mut k = 0usize;
+            group.bench_function(name, |b| {
+                b.iter(|| {
+                    let (i, sign) = arm_and_sign(k);
+                    k += 1;
+                    let arm = &mut arms[i];
+                    targets[i] *= steps[usize::from(sign < 0.0)];
+                    // Newton's later iterations at an instant skip the conditioning check.
+                    let sigma = if check {
+                        arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA)
+                    } else {
+                        0.0
+                    };
+                    arm.step(&arm.residual(black_box(&targets[i])))
+                        .expect("a step along a well-conditioned path");
+                    sigma
+                })
+            });
+        }
 
         let mut arms = steppers(&model);
         let mut k = 0usize;

@@ -19,8 +19,9 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use coop::task::Task;
 use coop_bench::paper;
-use coop_planner::Mode;
+use coop_planner::{MetricPairs, Mode, RunSummary};
 use plotters::prelude::*;
+use rayon::prelude::*;
 
 /// The command this binary is run with (written next to the table).
 const COMMAND: &str = "cargo run --release -p coop-bench --bin sweep";
@@ -46,10 +47,16 @@ const RING_REPETITIONS: usize = 3;
 /// Modes of the ring sweep.
 const RING_MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
 
+/// Plans in the parallel-batch measurement, the threads it uses, and its repetitions.
+const BATCH_PLANS: usize = 16;
+const BATCH_THREADS: usize = 2;
+const BATCH_REPETITIONS: usize = 5;
+
 /// One row of the arm-count table.
 struct RingRow {
     arms: usize,
     mode: Mode,
+    pairs: MetricPairs,
     time: Duration,
 }
 
@@ -67,29 +74,81 @@ fn median_plan_time(
     mode: Mode,
     repetitions: usize,
 ) -> Result<Duration, Box<dyn Error>> {
-    paper::plan_once(task, steps, mode)?;
+    median_time(repetitions, || {
+        paper::plan_once(task, steps, mode)?;
+        Ok(())
+    })
+}
+
+/// The median wall time of `repetitions` calls of `run`, after one untimed call.
+fn median_time(
+    repetitions: usize,
+    mut run: impl FnMut() -> Result<(), Box<dyn Error>>,
+) -> Result<Duration, Box<dyn Error>> {
+    run()?;
     let mut times = Vec::with_capacity(repetitions);
     for _ in 0..repetitions {
         let start = Instant::now();
-        let run = paper::plan_once(task, steps, mode)?;
+        run()?;
         times.push(start.elapsed());
-        std::hint::black_box(run);
     }
     times.sort();
     Ok(times[times.len() / 2])
 }
 
+/// The batch: the paper example at N = 1000 in each mode in turn, `BATCH_PLANS` plans.
+fn batch_plans() -> Vec<(usize, Mode)> {
+    (0..BATCH_PLANS)
+        .map(|k| (1000, Mode::ALL[k % Mode::ALL.len()]))
+        .collect()
+}
+
+/// Serial and parallel time of the batch, after checking that both give the same summaries.
+fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
+    let plans = batch_plans();
+    let run_serial = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
+        Ok(plans
+            .iter()
+            .map(|&(n, mode)| paper::plan_once(task, n, mode))
+            .collect::<Result<_, _>>()?)
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(BATCH_THREADS)
+        .build()?;
+    let run_parallel = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
+        Ok(pool.install(|| {
+            plans
+                .par_iter()
+                .map(|&(n, mode)| paper::plan_once(task, n, mode))
+                .collect::<Result<_, _>>()
+        })?)
+    };
+    if run_serial()? != run_parallel()? {
+        return Err("the parallel batch differs from the serial one".into());
+    }
+    let serial = median_time(BATCH_REPETITIONS, || {
+        std::hint::black_box(run_serial()?);
+        Ok(())
+    })?;
+    let parallel = median_time(BATCH_REPETITIONS, || {
+        std::hint::black_box(run_parallel()?);
+        Ok(())
+    })?;
+    Ok((serial, parallel))
+}
+
 fn ring_table(rows: &[RingRow]) -> String {
     let mut out = format!(
-        "| arms M | mode | time per plan (N = {RING_STEPS}) | time per arm-step (ns) |\n\
-         |---:|---|---:|---:|\n"
+        "| arms M | mode | metric pairs | time per plan (N = {RING_STEPS}) | time per arm-step (ns) |\n\
+         |---:|---|---|---:|---:|\n"
     );
     for row in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.0} |",
+            "| {} | {} | {} | {} | {:.0} |",
             row.arms,
             row.mode,
+            row.pairs.as_str(),
             format_duration(row.time),
             row.time.as_secs_f64() * 1e9 / (RING_STEPS * row.arms) as f64
         );
@@ -152,25 +211,40 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let mut ring_rows = Vec::new();
     for m in RING_ARMS {
-        let task = ring(m)?;
-        for mode in RING_MODES {
-            let time = median_plan_time(&task, RING_STEPS, mode, RING_REPETITIONS)?;
-            eprintln!(
-                "ring M = {m:>2} {mode:<11} {} per plan",
-                format_duration(time)
-            );
-            ring_rows.push(RingRow {
-                arms: m,
-                mode,
-                time,
-            });
+        let mut task = ring(m)?;
+        for pairs in [MetricPairs::All, MetricPairs::Master] {
+            task.settings.metric_pairs = pairs;
+            for mode in RING_MODES {
+                let time = median_plan_time(&task, RING_STEPS, mode, RING_REPETITIONS)?;
+                eprintln!(
+                    "ring M = {m:>2} {mode:<11} {:<6} {} per plan",
+                    pairs.as_str(),
+                    format_duration(time)
+                );
+                ring_rows.push(RingRow {
+                    arms: m,
+                    mode,
+                    pairs,
+                    time,
+                });
+            }
         }
     }
+    let (serial, parallel) = batch(&task)?;
+    let batch_line = format!(
+        "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, the three modes in \
+         turn), serially {} and on {BATCH_THREADS} rayon threads {} (median of \
+         {BATCH_REPETITIONS}, same summaries checked): speed-up {:.2}x.",
+        format_duration(serial),
+        format_duration(parallel),
+        serial.as_secs_f64() / parallel.as_secs_f64()
+    );
+    println!("{batch_line}");
     let ring_table = ring_table(&ring_rows);
     println!("{ring_table}");
 
     let docs = docs_dir();
-    let section = section(&table, arms, &ring_table);
+    let section = section(&table, arms, &ring_table, &batch_line);
     update_performance_md(&docs.join("performance.md"), &section)?;
     draw(
         &docs.join("sweep-eps-p.svg"),
@@ -237,7 +311,7 @@ fn table(rows: &[Row], arms: usize) -> String {
 }
 
 /// What goes between the markers.
-fn section(table: &str, arms: usize, ring_table: &str) -> String {
+fn section(table: &str, arms: usize, ring_table: &str, batch_line: &str) -> String {
     format!(
         "Generated by the sweep binary (`benches/src/bin/sweep.rs`); do not edit by hand.\n\
          \n\
@@ -263,9 +337,12 @@ fn section(table: &str, arms: usize, ring_table: &str) -> String {
          Arm count: the ring tasks of `coop generate ring --arms M` (M RX-90L around a round table\n\
          carrying a disc, motion on the disc's centre), N = {RING_STEPS}, the median of\n\
          {RING_REPETITIONS} plans after one untimed plan; time per arm-step is the time per plan\n\
-         over N x M.\n\
+         over N x M. Metric pairs `all` sums eps_p and eps_o over the m (m - 1) / 2 pairs (the\n\
+         paper's definition, O(m^2) per instant); `master` over the master's m - 1 pairs\n\
+         (`[planner] metric_pairs`).\n\
          \n\
-         {ring_table}",
+         {ring_table}\n\
+         {batch_line}\n",
         utc_date(SystemTime::now()),
         cpu_model()
     )
