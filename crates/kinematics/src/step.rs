@@ -251,8 +251,24 @@ impl ArmModel {
     /// [`ArmModel::body_twist_in_base_axes`] it gives the step of eq. (20) without building the
     /// body Jacobian: `J_aligned dq = diag(R, R) xi_body`.
     pub fn base_aligned_jacobian6(&self, ws: &ArmWorkspace) -> Result<Matrix6<f64>, StepError> {
-        let columns = self.aligned_columns(ws)?;
-        Ok(Matrix6::from_fn(|r, c| columns[c][r]))
+        let mut jacobian = Matrix6::zeros();
+        self.base_aligned_jacobian6_into(ws, &mut jacobian)?;
+        Ok(jacobian)
+    }
+
+    /// [`ArmModel::base_aligned_jacobian6`] written into `jacobian` (the hot path: no 288-byte
+    /// value to move).
+    #[inline]
+    pub fn base_aligned_jacobian6_into(
+        &self,
+        ws: &ArmWorkspace,
+        jacobian: &mut Matrix6<f64>,
+    ) -> Result<(), StepError> {
+        // nalgebra stores a matrix column by column, as the columns are kept here.
+        jacobian
+            .as_mut_slice()
+            .copy_from_slice(self.aligned_columns(ws)?.as_flattened());
+        Ok(())
     }
 
     /// `diag(R, R) xi_body`, `R` the tool rotation of the last forward kinematics in `ws`.

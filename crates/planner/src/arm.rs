@@ -99,7 +99,8 @@ impl<'m> ArmStepper<'m> {
             *q += d;
         }
         self.base_from_tool = self.model.forward_kinematics(&mut self.ws, &self.q)?;
-        self.jacobian = self.model.base_aligned_jacobian6(&self.ws)?;
+        self.model
+            .base_aligned_jacobian6_into(&self.ws, &mut self.jacobian)?;
         Ok(())
     }
 }
