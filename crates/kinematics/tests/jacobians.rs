@@ -66,6 +66,39 @@ fn jacobians_equal_central_differences() {
 }
 
 #[test]
+fn the_base_aligned_6x6_matches_the_jacobian_and_rotates_body_twists() {
+    // `base_aligned_jacobian6` reads the same matrix as `Frame::BaseAligned` from the frames of
+    // the last FK, equal to diag(R, R) J_body; a body twist mapped by `body_twist_in_base_axes`
+    // then gives the same joint step as the body system.
+    let mut rng = Rng::new(13);
+    for model in models().into_iter().filter(|m| m.dof() == 6) {
+        let mut ws = ArmWorkspace::new(&model);
+        for _ in 0..20 {
+            let q = random_q(&model, &mut rng);
+            let tool = model.jacobian(&mut ws, &q, Frame::Body).unwrap();
+            let body = ws.jacobian().fixed_columns::<6>(0).into_owned();
+            model.jacobian(&mut ws, &q, Frame::BaseAligned).unwrap();
+            let aligned = model.base_aligned_jacobian6(&ws).unwrap();
+            assert_eq!(aligned, ws.jacobian().fixed_columns::<6>(0).into_owned());
+            let r = tool.rotation.to_rotation_matrix().into_inner();
+            let mut diag = nalgebra::Matrix6::zeros();
+            diag.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+            diag.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+            assert_relative_eq!(aligned, diag * body, epsilon = 1e-12);
+            let xi = coop_se3::Twist::new(
+                nalgebra::Vector3::new(0.1, -0.2, 0.3),
+                nalgebra::Vector3::new(-0.3, 0.2, 0.1),
+            );
+            assert_relative_eq!(
+                model.body_twist_in_base_axes(&ws, &xi),
+                diag * xi.to_vector6(),
+                epsilon = 1e-14
+            );
+        }
+    }
+}
+
+#[test]
 fn spatial_jacobian_is_the_adjoint_of_the_body_jacobian() {
     let mut rng = Rng::new(12);
     for model in models() {

@@ -104,3 +104,58 @@ impl<'m> ArmStepper<'m> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+    use coop_kinematics::robots;
+    use coop_se3::Vector3;
+
+    #[test]
+    fn a_step_is_the_kinematics_differential_step_and_sigma_stays_bracketed() {
+        for model in [robots::rx90l(), robots::puma560()] {
+            let q0 = [0.1, 0.5, 1.2, 0.2, 0.6, -0.3];
+            let (mut arm, sigma) = ArmStepper::new(&model, q0).unwrap();
+            assert_eq!(sigma, ArmStepper::exact_sigma_min(&model, &q0).unwrap());
+            let mut ws = ArmWorkspace::new(&model);
+            let mut q = q0;
+            let xi = Twist::new(
+                Vector3::new(2e-4, -1e-4, 3e-4),
+                Vector3::new(5e-4, 0.0, -4e-4),
+            );
+            for _ in 0..300 {
+                let reported = arm.sigma_min(0.02, 1e-4);
+                let exact = ArmStepper::exact_sigma_min(&model, arm.q()).unwrap();
+                assert!(reported <= exact * (1.0 + 1e-12), "{reported} > {exact}");
+                assert!(
+                    reported >= exact * 0.98 * (1.0 - 1e-12),
+                    "{reported} << {exact}"
+                );
+                arm.step(&xi).unwrap();
+                model.differential_step(&mut ws, &mut q, &xi).unwrap();
+                for (a, b) in arm.q().iter().zip(&q) {
+                    assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+                }
+                let fk = model.forward_kinematics(&mut ws, &q).unwrap();
+                assert!(
+                    (arm.base_from_tool().translation.vector - fk.translation.vector).norm()
+                        < 1e-12
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_singular_jacobian_leaves_the_state_unchanged() {
+        let model = robots::rx90l();
+        // Straight up: elbow stretched and wrist axes aligned.
+        let (mut arm, sigma) = ArmStepper::new(&model, [0.0; 6]).unwrap();
+        assert!(sigma < 1e-12);
+        let before = *arm.q();
+        let xi = Twist::new(Vector3::new(1e-3, 0.0, 0.0), Vector3::zeros());
+        assert!(matches!(arm.step(&xi), Err(StepError::Singular(_))));
+        assert_eq!(*arm.q(), before);
+    }
+}
