@@ -232,7 +232,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let (serial, parallel) = batch(&task)?;
     let batch_line = format!(
-        "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, the three modes in \
+        "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
          turn), serially {} and on {BATCH_THREADS} rayon threads {} (median of \
          {BATCH_REPETITIONS}, same summaries checked): speed-up {:.2}x.",
         format_duration(serial),
@@ -441,6 +441,8 @@ fn draw(
         .draw()?;
     let colours = [
         RGBColor(200, 30, 30),
+        RGBColor(230, 130, 0),
+        RGBColor(150, 40, 170),
         RGBColor(30, 60, 200),
         RGBColor(0, 140, 60),
     ];

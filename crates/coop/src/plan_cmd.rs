@@ -27,7 +27,8 @@ pub struct PlanArgs {
     /// Numbers of steps N to run, comma-separated (default: the task's `steps`).
     #[arg(long, value_delimiter = ',', value_name = "N,..")]
     steps: Option<Vec<usize>>,
-    /// Modes to run: open-loop, closed-loop, newton, comma-separated (default: the task's `mode`).
+    /// Modes to run: open-loop, open-loop-rk2, open-loop-rk4, closed-loop, newton,
+    /// comma-separated (default: the task's `mode`).
     #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
     mode: Option<Vec<Mode>>,
     /// Make another arm the master: its name, or its position in [[arms]] from 0.

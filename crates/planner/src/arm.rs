@@ -89,20 +89,97 @@ impl<'m> ArmStepper<'m> {
         log_se3(&(self.base_from_tool.inverse() * base_from_target))
     }
 
+    /// One explicit midpoint (RK2) step of `dq/dtau = J_body(q)^-1 V(tau)` over a segment of
+    /// length `h` in `tau`, given the tool's body velocity at its start and middle (per unit of
+    /// `tau`); then FK and Jacobian at the new `q`. Each stage solves with the Jacobian at its
+    /// own configuration. On error nothing changes.
+    pub fn midpoint(&mut self, start: &Twist, middle: &Twist, h: f64) -> Result<(), StepError> {
+        let k1 = self.rate_here(start)?;
+        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle)?;
+        self.advance(&add(&self.q, h, &k2))
+    }
+
+    /// One classical fourth-order Runge-Kutta step of the same equation, given the tool's body
+    /// velocity at the segment's start, middle and end; then FK and Jacobian at the new `q`.
+    /// On error nothing changes.
+    pub fn rk4(
+        &mut self,
+        start: &Twist,
+        middle: &Twist,
+        end: &Twist,
+        h: f64,
+    ) -> Result<(), StepError> {
+        let k1 = self.rate_here(start)?;
+        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle)?;
+        let k3 = self.rate_at(&add(&self.q, 0.5 * h, &k2), middle)?;
+        let k4 = self.rate_at(&add(&self.q, h, &k3), end)?;
+        let mut q = self.q;
+        for j in 0..6 {
+            q[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+        }
+        self.advance(&q)
+    }
+
+    /// `dq/dtau` at the current configuration (its FK and Jacobian are at hand).
+    fn rate_here(&self, v_body: &Twist) -> Result<[f64; 6], StepError> {
+        let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
+        Ok(solve6(&self.jacobian, &rhs)?.into())
+    }
+
+    /// `dq/dtau` at `q`: FK and Jacobian there (in the workspace, which [`Self::advance`]
+    /// restores), then the solve.
+    fn rate_at(&mut self, q: &[f64; 6], v_body: &Twist) -> Result<[f64; 6], StepError> {
+        let restore = |this: &mut Self| {
+            this.model
+                .forward_kinematics(&mut this.ws, &this.q)
+                .map(|_| ())
+        };
+        let result = (|| {
+            self.model.forward_kinematics(&mut self.ws, q)?;
+            let mut jacobian = Matrix6::zeros();
+            self.model
+                .base_aligned_jacobian6_into(&self.ws, &mut jacobian)?;
+            let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
+            Ok::<_, StepError>(solve6(&jacobian, &rhs)?.into())
+        })();
+        if result.is_err() {
+            // Leave the workspace at the stepper's own q, as if nothing had happened.
+            restore(self)?;
+        }
+        result
+    }
+
+    /// Moves to `q`: FK and Jacobian there. On a non-finite `q` nothing changes but the
+    /// workspace, which is restored.
+    fn advance(&mut self, q: &[f64; 6]) -> Result<(), StepError> {
+        match self.model.forward_kinematics(&mut self.ws, q) {
+            Ok(base_from_tool) => {
+                self.q = *q;
+                self.base_from_tool = base_from_tool;
+                self.model
+                    .base_aligned_jacobian6_into(&self.ws, &mut self.jacobian)?;
+                Ok(())
+            }
+            Err(e) => {
+                self.model.forward_kinematics(&mut self.ws, &self.q)?;
+                Err(e.into())
+            }
+        }
+    }
+
     /// Eq. (20) and Step 5: solves `J_body dq = xi_body`, sets `q <- q + dq`, then runs the
-    /// forward kinematics and Jacobian at the new `q`. On a singular Jacobian nothing changes;
-    /// a non-finite result leaves the error of the joint vector check.
+    /// forward kinematics and Jacobian at the new `q`. On error (a singular Jacobian, a
+    /// non-finite result) nothing changes.
     pub fn step(&mut self, xi_body: &Twist) -> Result<(), StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
         let dq = solve6(&self.jacobian, &rhs)?;
-        for (q, d) in self.q.iter_mut().zip(dq.iter()) {
-            *q += d;
-        }
-        self.base_from_tool = self.model.forward_kinematics(&mut self.ws, &self.q)?;
-        self.model
-            .base_aligned_jacobian6_into(&self.ws, &mut self.jacobian)?;
-        Ok(())
+        self.advance(&std::array::from_fn(|j| self.q[j] + dq[j]))
     }
+}
+
+/// `q + h k`.
+fn add(q: &[f64; 6], h: f64, k: &[f64; 6]) -> [f64; 6] {
+    std::array::from_fn(|j| q[j] + h * k[j])
 }
 
 #[cfg(test)]

@@ -58,7 +58,7 @@ use coop_kinematics::ik::{Branch, IkError, IkSettings, SphericalWristIk};
 use coop_kinematics::{ArmWorkspace, StepError};
 pub use coop_metrics::MetricPairs;
 use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
-use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3};
+use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
 
 pub use arm::ArmStepper;
 
@@ -67,6 +67,12 @@ pub use arm::ArmStepper;
 pub enum Mode {
     /// The paper's algorithm: differentials of the desired path.
     OpenLoop,
+    /// Open loop with the explicit midpoint rule (RK2) in joint space on
+    /// `dq/dtau = J_body(q)^-1 V_tool(tau)`: two Jacobian solves per step, error ~ 1/N^2.
+    OpenLoopRk2,
+    /// Open loop with the classical fourth-order Runge-Kutta rule on the same equation: four
+    /// Jacobian solves per step, error ~ 1/N^4.
+    OpenLoopRk4,
     /// Differentials from each arm's actual pose to its desired pose at the next instant.
     ClosedLoop,
     /// Closed-loop iterated to convergence at every instant.
@@ -75,15 +81,28 @@ pub enum Mode {
 
 impl Mode {
     /// Every mode.
-    pub const ALL: [Mode; 3] = [Mode::OpenLoop, Mode::ClosedLoop, Mode::Newton];
+    pub const ALL: [Mode; 5] = [
+        Mode::OpenLoop,
+        Mode::OpenLoopRk2,
+        Mode::OpenLoopRk4,
+        Mode::ClosedLoop,
+        Mode::Newton,
+    ];
 
-    /// `"open-loop"`, `"closed-loop"` or `"newton"`.
+    /// `"open-loop"`, `"open-loop-rk2"`, `"open-loop-rk4"`, `"closed-loop"` or `"newton"`.
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::OpenLoop => "open-loop",
+            Mode::OpenLoopRk2 => "open-loop-rk2",
+            Mode::OpenLoopRk4 => "open-loop-rk4",
             Mode::ClosedLoop => "closed-loop",
             Mode::Newton => "newton",
         }
+    }
+
+    /// The open-loop modes: no feedback from the actual poses, so errors accumulate.
+    pub fn is_open_loop(self) -> bool {
+        matches!(self, Mode::OpenLoop | Mode::OpenLoopRk2 | Mode::OpenLoopRk4)
     }
 }
 
@@ -100,7 +119,10 @@ impl FromStr for Mode {
             .into_iter()
             .find(|m| m.as_str() == s)
             .ok_or_else(|| {
-                format!("unknown mode `{s}` (expected open-loop, closed-loop or newton)")
+                format!(
+                    "unknown mode `{s}` (expected open-loop, open-loop-rk2, open-loop-rk4, \
+                     closed-loop or newton)"
+                )
             })
     }
 }
@@ -143,6 +165,16 @@ impl Motion {
     /// `G^A(tau)`, the master grasp frame in the world at normalised time `tau` (eq. 10).
     pub fn world_from_master_grasp(&self, tau: f64) -> Isometry3<f64> {
         self.world_from_frame_initial * self.decomposition.at(tau) * self.frame_from_master_grasp
+    }
+
+    /// The master grasp frame's body velocity `(G^-1 dG/dtau)^vee` at `tau`: M's body velocity
+    /// ([`MotionDecomposition::body_velocity`]) carried to the grasp frame,
+    /// `Ad(F_from_master_grasp^-1) V_M(tau)`. Per unit of `tau`.
+    pub fn master_grasp_body_velocity(&self, tau: f64) -> Twist {
+        transform_twist(
+            &self.frame_from_master_grasp.inverse(),
+            &self.decomposition.body_velocity(tau),
+        )
     }
 
     /// The same motion for `system` with arm `new_master` as master: F is unchanged, the master
@@ -640,6 +672,18 @@ pub fn plan(
         } else {
             Twist::zero()
         };
+        // The RK modes integrate dq/dtau = J^-1 V_tool(tau) over [tau_k, tau_k+1]: the master
+        // grasp frame's velocity at the start, middle and end of the segment.
+        let h = 1.0 / n as f64;
+        let tau = k as f64 * h;
+        let velocities = match settings.mode {
+            Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => [
+                motion.master_grasp_body_velocity(tau),
+                motion.master_grasp_body_velocity(tau + 0.5 * h),
+                motion.master_grasp_body_velocity(tau_next),
+            ],
+            _ => [Twist::zero(); 3],
+        };
         let mut step_iterations = 0;
         for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
             let singular = |sigma: f64| PlanError::Singular {
@@ -666,6 +710,16 @@ pub fn plan(
                     stepper
                         .step(&system.tool_twist(i, &xi_path))
                         .map_err(step_error)?;
+                    0
+                }
+                Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => {
+                    let [start, middle, end] = velocities.map(|v| system.tool_twist(i, &v));
+                    if settings.mode == Mode::OpenLoopRk2 {
+                        stepper.midpoint(&start, &middle, h)
+                    } else {
+                        stepper.rk4(&start, &middle, &end, h)
+                    }
+                    .map_err(step_error)?;
                     0
                 }
                 Mode::ClosedLoop => {

@@ -45,6 +45,31 @@ fn closed_loop_error_falls_as_1_over_n_squared() {
     assert!(order > 1.7, "order {order}, {e:?}");
 }
 
+/// The measured orders `log2(e(N) / e(2N))` of the largest eps_p, N = 40, 80, 160, 320.
+fn orders(mode: Mode) -> Vec<f64> {
+    let e: Vec<f64> = [40, 80, 160, 320]
+        .iter()
+        .map(|&n| run(mode, n).metrics.eps_p.max)
+        .collect();
+    println!("{mode} eps_p max: {e:?}");
+    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn the_midpoint_and_rk4_open_loops_converge_at_orders_2_and_4() {
+    // Issue 4, point 5: each Runge-Kutta stage solves with the Jacobian at its own
+    // configuration, so the joint-space integration has the rule's order; eps_p follows it.
+    for (mode, expected) in [(Mode::OpenLoopRk2, 2.0), (Mode::OpenLoopRk4, 4.0)] {
+        for order in orders(mode) {
+            assert!((order - expected).abs() < 0.1, "{mode}: order {order}");
+        }
+    }
+    // and the paper's own open loop is first order.
+    for order in orders(Mode::OpenLoop) {
+        assert!((order - 1.0).abs() < 0.05, "open-loop: order {order}");
+    }
+}
+
 #[test]
 fn newton_mode_is_exact_to_1e_9() {
     let (_, motion) = paper_system();

@@ -3,6 +3,8 @@
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::Twist;
+
 /// The whole motion from an initial to a final frame, decomposed as in eq. (12a-c): a translation
 /// `p` written in the initial frame, and a rotation by `angle` in `[0, pi]` about the unit `axis`,
 /// also written in the initial frame.
@@ -93,6 +95,17 @@ impl MotionDecomposition {
         Isometry3::from_parts(
             Translation3::from(self.translation * tau),
             UnitQuaternion::from_axis_angle(&self.axis, self.angle * tau),
+        )
+    }
+
+    /// The body velocity `(M(tau)^-1 dM/dtau)^vee = [R(tau)^T p; phi r]` of eq. (9): the
+    /// translation's constant rate `p` seen from the turning frame, and the constant rotation
+    /// rate about the fixed axis `r` (which `R(tau)` leaves unchanged). Per unit of `tau`.
+    pub fn body_velocity(&self, tau: f64) -> Twist {
+        let rotation = UnitQuaternion::from_axis_angle(&self.axis, self.angle * tau);
+        Twist::new(
+            rotation.inverse_transform_vector(&self.translation),
+            self.axis.into_inner() * self.angle,
         )
     }
 

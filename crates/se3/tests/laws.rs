@@ -225,3 +225,23 @@ fn decomposition_at_zero_angle_is_pure_translation() {
     assert_eq!(d.angle, 0.0);
     assert_pose_eq(&d.at(0.5), &Isometry3::translation(0.05, 0.1, 0.15), 1e-16);
 }
+
+#[test]
+fn the_body_velocity_of_eq_9_is_the_derivative_of_m() {
+    // M(tau)^-1 M(tau + h) = exp(h V(tau) + O(h^2)): central differences of the log agree with
+    // V(tau) to O(h^2).
+    let initial = Isometry3::new(Vector3::new(0.9, 0.1, 0.2), Vector3::new(0.1, -0.2, 0.3));
+    let final_ = Isometry3::new(Vector3::new(1.1, -0.3, 0.6), Vector3::new(0.8, 0.4, -0.5));
+    let m = coop_se3::MotionDecomposition::between(&initial, &final_);
+    let h = 1e-5;
+    for tau in [0.0, 0.3, 0.77, 1.0] {
+        let forward = coop_se3::log_se3(&(m.at(tau).inverse() * m.at(tau + h)));
+        let backward = coop_se3::log_se3(&(m.at(tau).inverse() * m.at(tau - h)));
+        let numeric = (forward.to_vector6() - backward.to_vector6()) / (2.0 * h);
+        let analytic = m.body_velocity(tau).to_vector6();
+        assert!(
+            (numeric - analytic).norm() < 1e-8,
+            "tau {tau}: {numeric} vs {analytic}"
+        );
+    }
+}
