@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     let steps = task.steps.first().copied().unwrap_or(1).min(8);
-    for mode in [Mode::OpenLoop, Mode::ClosedLoop, Mode::Newton] {
+    for mode in Mode::ALL {
         let mut settings = task.settings(steps, mode);
         settings.newton_max_iterations = settings.newton_max_iterations.min(8);
         let mut visitor = |step: &coop_planner::StepView<'_>| {
