@@ -395,6 +395,7 @@ struct PlannerSection {
     initial_tolerance: Option<f64>,
     sigma_tolerance: Option<f64>,
     metric_pairs: Option<String>,
+    reinit_every: Option<i64>,
 }
 
 #[derive(Deserialize)]
@@ -960,6 +961,23 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
                     format!("must be between 1 and {MAX_NEWTON_ITERATIONS}, got {n}"),
                 )
             })?;
+    }
+    if let Some(k) = planner.reinit_every {
+        settings.reinit_every = Some(
+            usize::try_from(k)
+                .ok()
+                .filter(|&k| (1..=MAX_STEPS).contains(&k))
+                .ok_or_else(|| {
+                    field_error(
+                        "planner.reinit_every",
+                        None,
+                        format!(
+                            "K must be a number of steps from 1 to {MAX_STEPS}, got {k} (leave it \
+                             out for no re-initialisation)"
+                        ),
+                    )
+                })?,
+        );
     }
     if let Some(pairs) = &planner.metric_pairs {
         settings.metric_pairs = pairs

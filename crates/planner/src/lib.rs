@@ -229,6 +229,12 @@ pub struct PlannerSettings {
     /// The pairs of arms `eps_p` and `eps_o` sum over: all (the paper's, O(m^2) per instant) or
     /// the master's with each slave (O(m)).
     pub metric_pairs: MetricPairs,
+    /// Open-loop modes: every K instants, re-solve each arm's configuration by IK at its desired
+    /// pose (the closed form on the branch nearest its current configuration, numeric IK from
+    /// there for arms without one), as the paper's conclusion proposes; the drift restarts from
+    /// zero. `None` (the default) never does; `Some(0)` is refused. A re-initialisation
+    /// allocates (the IK's solution list); the steps between stay allocation-free.
+    pub reinit_every: Option<usize>,
 }
 
 impl Default for PlannerSettings {
@@ -244,6 +250,7 @@ impl Default for PlannerSettings {
             initial_tolerance: 1e-9,
             sigma_tolerance: 0.02,
             metric_pairs: MetricPairs::All,
+            reinit_every: None,
         }
     }
 }
@@ -277,6 +284,16 @@ pub enum PlanError {
         /// Arm name.
         arm: String,
         /// Why, with the IK residual where there is one.
+        reason: String,
+    },
+    /// The IK of a periodic re-initialisation (`PlannerSettings::reinit_every`) failed.
+    #[error("arm `{arm}`: re-initialisation by IK at step {step} failed: {reason}")]
+    ReinitFailed {
+        /// Arm name.
+        arm: String,
+        /// The instant (1..=N).
+        step: usize,
+        /// The IK's error.
         reason: String,
     },
     /// An arm's initial configuration is outside its joint limits.
@@ -507,6 +524,9 @@ fn check_settings(settings: &PlannerSettings) -> Result<(), PlanError> {
             )));
         }
     }
+    if settings.reinit_every == Some(0) {
+        return bad("reinit_every must be at least 1 (or none)");
+    }
     if settings.sigma_tolerance >= 1.0 {
         return Err(PlanError::Settings(format!(
             "sigma_tolerance must be below 1, got {}",
@@ -602,6 +622,30 @@ fn initial_configurations(
     Ok(configurations)
 }
 
+/// The IK solution at `target` nearest `q`: the closed form when the arm has one, else numeric
+/// IK started from `q`.
+fn reinitialised(
+    model: &coop_kinematics::ArmModel,
+    closed_form: Option<&SphericalWristIk>,
+    target: &Isometry3<f64>,
+    q: &[f64; 6],
+) -> Result<[f64; 6], String> {
+    match closed_form {
+        Some(ik) => ik
+            .solve_nearest(target, q)
+            .map(|s| s.q)
+            .map_err(|e| e.to_string()),
+        None => {
+            let mut ws = ArmWorkspace::new(model);
+            let mut q = q.to_vec();
+            model
+                .solve_ik(&mut ws, target, &mut q, &IkSettings::default())
+                .map_err(|e| e.to_string())?;
+            Ok(std::array::from_fn(|j| q[j]))
+        }
+    }
+}
+
 /// Plans the motion: Steps 0-5 of Sec. 3.3, calling `visitor` at every instant 0..=N.
 ///
 /// Every arm must have 6 joints. Errors are typed and name the arm, the step and the figure; no
@@ -636,6 +680,15 @@ pub fn plan(
     let mut summary = MetricsSummary::default();
     let table = MetricsTable::with_pairs(system, settings.metric_pairs);
     let mut max_iterations = 0;
+    // Periodic re-initialisation: the open-loop modes only (the others track the desired pose).
+    let reinit_every = settings
+        .reinit_every
+        .filter(|_| settings.mode.is_open_loop());
+    let closed_forms: Vec<Option<SphericalWristIk>> = system
+        .arms()
+        .iter()
+        .map(|a| reinit_every.and_then(|_| SphericalWristIk::new(&a.model).ok()))
+        .collect();
 
     // Instant 0.
     for (i, arm) in system.arms().iter().enumerate() {
@@ -754,6 +807,22 @@ pub fn plan(
                 }
             };
             step_iterations = step_iterations.max(used);
+            if let Some(every) = reinit_every
+                && (k + 1) % every == 0
+            {
+                let target = system.desired_base_from_tool(i, &next);
+                let fail = |reason: String| PlanError::ReinitFailed {
+                    arm: arm.name.clone(),
+                    step: k + 1,
+                    reason,
+                };
+                let q_new =
+                    reinitialised(&arm.model, closed_forms[i].as_ref(), &target, stepper.q())
+                        .map_err(fail)?;
+                *stepper = ArmStepper::new(&arm.model, q_new)
+                    .map_err(|e| fail(e.to_string()))?
+                    .0;
+            }
             q[i] = *stepper.q();
             if settings.check_joint_limits {
                 for (j, (joint, &value)) in arm.model.joints().iter().zip(&q[i]).enumerate() {

@@ -71,6 +71,54 @@ fn the_midpoint_and_rk4_open_loops_converge_at_orders_2_and_4() {
 }
 
 #[test]
+fn periodic_reinitialisation_restarts_the_open_loop_drift() {
+    // Issue 4, point 4: every K instants each arm is re-solved by closed-form IK on the branch
+    // nearest its configuration; the drift then only builds up over K steps.
+    let (system, motion) = paper_system();
+    let branch = "right-up-noflip".parse().unwrap();
+    let initial = vec![InitialConfiguration::Branch(branch); 3];
+    let with = |reinit_every| {
+        let settings = PlannerSettings {
+            steps: 400,
+            mode: Mode::OpenLoop,
+            reinit_every,
+            ..PlannerSettings::default()
+        };
+        plan(&system, &motion, &initial, &settings, &mut ())
+    };
+    let free = with(None).unwrap().metrics.eps_p;
+    let every_10 = with(Some(10)).unwrap().metrics.eps_p;
+    let every_50 = with(Some(50)).unwrap().metrics.eps_p;
+    println!(
+        "max eps_p: none {}, K = 50 {}, K = 10 {}",
+        free.max, every_50.max, every_10.max
+    );
+    assert!(
+        every_50.max < free.max / 5.0,
+        "{} vs {}",
+        every_50.max,
+        free.max
+    );
+    assert!(
+        every_10.max < every_50.max / 3.0,
+        "{} vs {}",
+        every_10.max,
+        every_50.max
+    );
+    // N = 400 is a multiple of K: the last instant is a fresh IK solution.
+    assert!(
+        every_10.last < 1e-12 && every_50.last < 1e-12,
+        "{}",
+        every_10.last
+    );
+    assert!(free.last > 1e-4);
+    assert!(matches!(
+        with(Some(0)),
+        Err(coop_planner::PlanError::Settings(message)) if message.contains("reinit_every")
+    ));
+}
+
+#[test]
 fn newton_mode_is_exact_to_1e_9() {
     let (_, motion) = paper_system();
     let target = motion.world_from_master_grasp(1.0);
