@@ -31,6 +31,10 @@ pub struct PlanArgs {
     /// comma-separated (default: the task's `mode`).
     #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
     mode: Option<Vec<Mode>>,
+    /// Instead of --steps: for each mode, find the smallest N whose largest eps_p is at most
+    /// this (m), report it, and run that N.
+    #[arg(long, value_name = "METRES", conflicts_with = "steps")]
+    target_eps_p: Option<f64>,
     /// Make another arm the master: its name, or its position in [[arms]] from 0.
     #[arg(long, value_name = "NAME|INDEX")]
     master: Option<String>,
@@ -97,14 +101,43 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         None => task.steps.clone(),
     };
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    // (N, mode) of every run: the task's or --steps' N for each mode, or the N found for the
+    // --target-eps-p of each mode.
+    let list: Vec<(usize, Mode)> = match args.target_eps_p {
+        None => modes
+            .iter()
+            .flat_map(|&mode| steps.iter().map(move |&n| (n, mode)))
+            .collect(),
+        Some(target) => {
+            if !(target.is_finite() && target > 0.0) {
+                bail!("--target-eps-p: give a positive number of metres, got {target}");
+            }
+            let mut list = Vec::with_capacity(modes.len());
+            for &mode in &modes {
+                let (n, summary) = coop::planner::smallest_steps_for_eps_p(
+                    &task.system,
+                    &task.motion,
+                    &task.initial,
+                    &task.settings(1, mode),
+                    target,
+                )
+                .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
+                eprintln!(
+                    "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
+                     ({:.3e} m)",
+                    summary.metrics.eps_p.max
+                );
+                list.push((n, mode));
+            }
+            list
+        }
+    };
     if let Some(dir) = &args.out {
         // Refuse before anything runs, so an earlier run's results are never half replaced.
         let mut names = vec!["task.json".to_owned()];
-        for mode in &modes {
-            for n in &steps {
-                names.push(format!("trajectory-{mode}-N{n}.csv"));
-                names.push(format!("errors-{mode}-N{n}.csv"));
-            }
+        for (n, mode) in &list {
+            names.push(format!("trajectory-{mode}-N{n}.csv"));
+            names.push(format!("errors-{mode}-N{n}.csv"));
         }
         let existing: Vec<&str> = names
             .iter()
@@ -126,12 +159,17 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
         remove_stale_temporaries(dir);
-        write_task_json(dir, &task, &steps, &modes)?;
+        // The N of the runs: with --target-eps-p, the ones found.
+        let mut used: Vec<usize> = match args.target_eps_p {
+            Some(_) => list.iter().map(|&(n, _)| n).collect(),
+            None => steps.clone(),
+        };
+        if args.target_eps_p.is_some() {
+            used.sort_unstable();
+            used.dedup();
+        }
+        write_task_json(dir, &task, &used, &modes)?;
     }
-    let list: Vec<(usize, Mode)> = modes
-        .iter()
-        .flat_map(|&mode| steps.iter().map(move |&n| (n, mode)))
-        .collect();
     let batch = || run_batch(&task, &list, args.out.as_deref());
     let runs = match args.threads {
         None => batch()?,

@@ -544,3 +544,67 @@ fn the_same_task_gives_the_same_bytes_on_every_run() {
     }
     assert_eq!(compared, 5);
 }
+
+#[test]
+fn target_eps_p_finds_and_reports_the_smallest_n_per_mode() {
+    let output = coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--target-eps-p",
+        "1e-4",
+        "--mode",
+        "open-loop,closed-loop",
+        "--json",
+    ]);
+    let stderr = String::from_utf8(output.stderr.clone()).unwrap();
+    let runs = json(&output)["runs"].as_array().unwrap().clone();
+    let found: Vec<(u64, String)> = runs
+        .iter()
+        .map(|r| {
+            assert!(r["eps_p_max_m"].as_f64().unwrap() <= 1e-4, "{r}");
+            (
+                r["steps"].as_u64().unwrap(),
+                r["mode"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    assert_eq!(found.len(), 2);
+    for (n, mode) in &found {
+        assert!(
+            stderr.contains(&format!("{mode}: N = {n} is the smallest number of steps")),
+            "{stderr}"
+        );
+        // one step fewer misses the target.
+        let fewer = (n - 1).to_string();
+        let runs = json(&coop(&[
+            "plan",
+            "tasks/paper-rx90l.toml",
+            "--steps",
+            &fewer,
+            "--mode",
+            mode,
+            "--json",
+        ]));
+        assert!(runs["runs"][0]["eps_p_max_m"].as_f64().unwrap() > 1e-4);
+    }
+    for bad in [
+        "--target-eps-p=0",
+        "--target-eps-p=-1e-4",
+        "--target-eps-p=nan",
+    ] {
+        let stderr = failure(&coop(&["plan", "tasks/paper-rx90l.toml", bad]));
+        assert!(
+            stderr.contains("--target-eps-p: give a positive number of metres"),
+            "{stderr}"
+        );
+    }
+    let stderr = failure(&coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--target-eps-p",
+        "1e-4",
+        "--steps",
+        "10",
+    ]));
+    assert!(stderr.contains("cannot be used with"), "{stderr}");
+}

@@ -119,6 +119,45 @@ fn periodic_reinitialisation_restarts_the_open_loop_drift() {
 }
 
 #[test]
+fn the_smallest_n_for_an_eps_p_target_meets_it_and_one_less_does_not() {
+    // Issue 4, point 6.
+    let (system, motion) = paper_system();
+    let branch = "right-up-noflip".parse().unwrap();
+    let initial = vec![InitialConfiguration::Branch(branch); 3];
+    for (mode, target) in [
+        (Mode::OpenLoop, 1e-3),
+        (Mode::OpenLoopRk2, 1e-6),
+        (Mode::ClosedLoop, 1e-5),
+    ] {
+        let settings = PlannerSettings {
+            mode,
+            ..PlannerSettings::default()
+        };
+        let (n, summary) =
+            coop_planner::smallest_steps_for_eps_p(&system, &motion, &initial, &settings, target)
+                .unwrap();
+        assert!(summary.metrics.eps_p.max <= target, "{mode}: N = {n}");
+        assert_eq!(
+            summary,
+            run(mode, n),
+            "{mode}: the summary is that of the N returned"
+        );
+        assert!(
+            run(mode, n - 1).metrics.eps_p.max > target,
+            "{mode}: N - 1 = {}",
+            n - 1
+        );
+    }
+    let settings = PlannerSettings::default();
+    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            coop_planner::smallest_steps_for_eps_p(&system, &motion, &initial, &settings, bad),
+            Err(coop_planner::PlanError::Settings(_))
+        ));
+    }
+}
+
+#[test]
 fn newton_mode_is_exact_to_1e_9() {
     let (_, motion) = paper_system();
     let target = motion.world_from_master_grasp(1.0);
