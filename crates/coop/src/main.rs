@@ -9,6 +9,7 @@ use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 use coop_kinematics::{ArmModel, ChainSelection, load_robot};
 
+mod check_cmd;
 mod ik_cmd;
 mod output;
 mod plan_cmd;
@@ -33,6 +34,9 @@ enum Command {
     /// Plan a task file: one row per run (N, mode) with eps_p, eps_o, the master's tracking
     /// error, each arm's smallest sigma_min and the wall time.
     Plan(plan_cmd::PlanArgs),
+    /// Plan a task and check every joint against its position, speed and acceleration limits
+    /// along the time-parameterised plan: a table per mode; exit status 1 on a limit crossed.
+    Check(check_cmd::CheckArgs),
     /// Print a robot model as a table (joints, DH parameters or URDF origins, limits).
     Robot {
         #[command(flatten)]
@@ -115,6 +119,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     };
     match command {
         Command::Plan(args) => plan_cmd::run(&args)?,
+        Command::Check(args) => check_cmd::run(&args)?,
         Command::Robot { robot, json } => {
             let model = robot.load()?;
             if json {

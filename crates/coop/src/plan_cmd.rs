@@ -13,7 +13,10 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
-use coop::planner::{Mode, PlanError, RunSummary, StepView, StepVisitor, plan};
+use coop::planner::{
+    LimitCheck, LimitKind, Mode, PlanError, PlannerSettings, RunSummary, StepView, StepVisitor,
+    TimeScaling, Violation, plan,
+};
 use coop::task::{Task, load_task};
 use serde::Serialize;
 
@@ -31,6 +34,14 @@ pub struct PlanArgs {
     /// comma-separated (default: the task's `mode`).
     #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
     mode: Option<Vec<Mode>>,
+    /// Time profile tau(t): linear (the paper's), cubic, quintic or trapezoidal (default: the
+    /// task's `profile`, or linear).
+    #[arg(long, value_name = "PROFILE")]
+    profile: Option<TimeScaling>,
+    /// Plan each run at the smallest t_f that keeps every joint of every arm within its speed
+    /// and acceleration limits (from the robot files) under the profile; the table gives t_f.
+    #[arg(long)]
+    fastest: bool,
     /// Instead of --steps: for each mode, find the smallest N whose largest eps_p is at most
     /// this (m), report it, and run that N.
     #[arg(long, value_name = "METRES", conflicts_with = "steps")]
@@ -66,6 +77,16 @@ struct RunJson {
     master_position_error_max_m: f64,
     master_orientation_error_max_rad: f64,
     sigma_min: Vec<f64>,
+    /// t_f of the run (s): the task's, or the one --fastest found.
+    duration_s: f64,
+    /// The time profile.
+    profile: String,
+    /// Every joint stayed within its position, speed and acceleration limits.
+    within_limits: bool,
+    /// The first limit crossed, in words, or null.
+    first_violation: Option<String>,
+    /// The largest peak joint speed over its limit (joints with a known limit), or null.
+    peak_speed_ratio: Option<f64>,
     elapsed_s: f64,
 }
 
@@ -77,6 +98,9 @@ struct RunsJson {
 /// Runs `coop plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     let mut task = load_task(&args.task)?;
+    if let Some(profile) = args.profile {
+        task.settings.time_scaling = profile;
+    }
     if let Some(master) = &args.master {
         let Some(index) = task.arm_index(master) else {
             let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
@@ -170,7 +194,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         }
         write_task_json(dir, &task, &used, &modes)?;
     }
-    let batch = || run_batch(&task, &list, args.out.as_deref());
+    let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest);
     let runs = match args.threads {
         None => batch()?,
         Some(k) => rayon::ThreadPoolBuilder::new()
@@ -199,7 +223,7 @@ pub fn run_paper_example() -> anyhow::Result<()> {
         .iter()
         .flat_map(|&mode| task.steps.iter().map(move |&n| (n, mode)))
         .collect();
-    let runs = run_batch(&task, &list, None)?;
+    let runs = run_batch(&task, &list, None, false)?;
     for runs in runs.chunks(task.steps.len().max(1)) {
         text += &format!("\n{}", runs_table(&task, runs));
     }
@@ -228,7 +252,7 @@ fn title(task: &Task) -> String {
 }
 
 /// Writes to stdout; a closed pipe (`coop ... | head`) ends the output quietly.
-fn print(text: &str) -> anyhow::Result<()> {
+pub(crate) fn print(text: &str) -> anyhow::Result<()> {
     let mut out = io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(e).context("cannot write to stdout"),
@@ -244,55 +268,83 @@ fn run_batch(
     task: &Task,
     list: &[(usize, Mode)],
     out: Option<&Path>,
+    fastest: bool,
 ) -> anyhow::Result<Vec<RunJson>> {
     use rayon::prelude::*;
     list.par_iter()
-        .map(|&(n, mode)| run_one(task, n, mode, out))
+        .map(|&(n, mode)| run_one(task, n, mode, out, fastest))
         .collect::<Vec<_>>()
         .into_iter()
         .collect()
 }
 
-fn run_one(task: &Task, n: usize, mode: Mode, out: Option<&Path>) -> anyhow::Result<RunJson> {
-    let settings = task.settings(n, mode);
+/// Plans `task` with `settings`, feeding `visitor` and a [`LimitCheck`]; returns both.
+pub(crate) fn plan_checked<V: StepVisitor>(
+    task: &Task,
+    settings: &PlannerSettings,
+    visitor: V,
+) -> (Result<RunSummary, PlanError>, V, LimitCheck) {
+    let mut both = (visitor, LimitCheck::new(&task.system));
+    let result = plan(
+        &task.system,
+        &task.motion,
+        &task.initial,
+        settings,
+        &mut both,
+    );
+    (result, both.0, both.1)
+}
+
+/// A plan error with the task, mode and N in front, and a hint where one helps.
+fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow::Error {
+    let hint = hint(task, error);
+    anyhow::anyhow!(
+        "task {} ({}), {mode}, N = {n}: {error}{hint}",
+        task.name,
+        task.source.display()
+    )
+}
+
+fn run_one(
+    task: &Task,
+    n: usize,
+    mode: Mode,
+    out: Option<&Path>,
+    fastest: bool,
+) -> anyhow::Result<RunJson> {
+    let mut settings = task.settings(n, mode);
     let start = Instant::now();
-    let result = match out {
+    if fastest {
+        // The joint path does not depend on t_f: one plan at the task's t_f gives the speeds
+        // and accelerations, which scale as 1/t_f and 1/t_f^2 (coop_planner::LimitCheck).
+        let (result, (), check) = plan_checked(task, &settings, ());
+        result.map_err(|e| run_error(task, mode, n, &e))?;
+        settings.duration = check.fastest_duration(settings.duration).with_context(|| {
+            format!(
+                "--fastest: no joint of any arm of task {} has a speed or acceleration limit in \
+                 its robot file",
+                task.name
+            )
+        })?;
+    }
+    let (result, check) = match out {
         Some(dir) => {
-            let mut writer = CsvWriter::create(dir, task, n, mode)?;
-            let result = plan(
-                &task.system,
-                &task.motion,
-                &task.initial,
-                &settings,
-                &mut writer,
-            );
+            let writer = CsvWriter::create(dir, task, n, mode)?;
+            let (result, writer, check) = plan_checked(task, &settings, writer);
             if result.is_ok() {
                 writer.commit()?;
             } else {
                 writer.discard();
             }
-            result
+            (result, check)
         }
-        None => plan(
-            &task.system,
-            &task.motion,
-            &task.initial,
-            &settings,
-            &mut (),
-        ),
+        None => {
+            let (result, (), check) = plan_checked(task, &settings, ());
+            (result, check)
+        }
     };
     let elapsed = start.elapsed().as_secs_f64();
-    let summary: RunSummary = match result {
-        Ok(summary) => summary,
-        Err(error) => {
-            let hint = hint(task, &error);
-            bail!(
-                "task {} ({}), {mode}, N = {n}: {error}{hint}",
-                task.name,
-                task.source.display()
-            );
-        }
-    };
+    let summary: RunSummary = result.map_err(|e| run_error(task, mode, n, &e))?;
     let m = &summary.metrics;
     Ok(RunJson {
         steps: n,
@@ -303,8 +355,50 @@ fn run_one(task: &Task, n: usize, mode: Mode, out: Option<&Path>) -> anyhow::Res
         master_position_error_max_m: m.master_position_error.max,
         master_orientation_error_max_rad: m.master_orientation_error.max,
         sigma_min: summary.sigma_min,
+        duration_s: settings.duration,
+        profile: settings.time_scaling.to_string(),
+        within_limits: check.first_violation().is_none(),
+        first_violation: check.first_violation().map(|v| describe_violation(task, v)),
+        peak_speed_ratio: peak_speed_ratio(&check),
         elapsed_s: elapsed,
     })
+}
+
+/// The largest peak speed over its limit, over the joints with a known limit.
+pub(crate) fn peak_speed_ratio(check: &LimitCheck) -> Option<f64> {
+    check
+        .joints()
+        .iter()
+        .flatten()
+        .filter_map(|j| j.speed_ratio())
+        .reduce(f64::max)
+}
+
+/// A violation in words: arm, joint, what, the value and the limit, and when.
+pub(crate) fn describe_violation(task: &Task, v: &Violation) -> String {
+    let arm = &task.arms[v.arm].name;
+    let prismatic = task.system.arms()[v.arm]
+        .model
+        .joints()
+        .get(v.joint - 1)
+        .is_some_and(|j| j.kind == coop::kinematics::JointKind::Prismatic);
+    let length = if prismatic { "m" } else { "rad" };
+    let (value, limit) = (v.value, v.limit);
+    let unit = match v.kind {
+        LimitKind::Position => length.to_owned(),
+        LimitKind::Velocity => format!("{length}/s"),
+        LimitKind::Acceleration => format!("{length}/s^2"),
+    };
+    let relation = match v.kind {
+        LimitKind::Position => "beyond its limit",
+        _ => "above its limit",
+    };
+    format!(
+        "arm `{arm}` joint {} {} {value:.4} {unit} {relation} {limit:.4} {unit} at t = {:.4} s",
+        v.joint,
+        v.kind.as_str(),
+        v.t
+    )
 }
 
 /// A figure for a person: 4 significant digits, scientific when small or large.
@@ -338,7 +432,7 @@ fn runs_table(task: &Task, runs: &[RunJson]) -> String {
     .map(|s| (*s).to_owned())
     .collect();
     header.extend(task.arms.iter().map(|a| format!("σ_min {}", a.name)));
-    header.push("time (ms)".into());
+    header.extend(["t_f (s)".into(), "limits".into(), "time (ms)".into()]);
     table.set_header(header);
     for run in runs {
         let mut row = vec![
@@ -351,10 +445,22 @@ fn runs_table(task: &Task, runs: &[RunJson]) -> String {
             figure(run.master_orientation_error_max_rad.to_degrees()),
         ];
         row.extend(run.sigma_min.iter().map(|s| format!("{s:.4}")));
+        row.push(figure(run.duration_s));
+        row.push(match (&run.first_violation, run.peak_speed_ratio) {
+            (Some(_), _) => "crossed (see below)".into(),
+            (None, Some(r)) => format!("ok, speed {:.0} %", r * 100.0),
+            (None, None) => "ok".into(),
+        });
         row.push(format!("{:.1}", run.elapsed_s * 1e3));
         table.add_row(row);
     }
-    format!("{table}\n")
+    let mut text = format!("{table}\n");
+    for run in runs {
+        if let Some(violation) = &run.first_violation {
+            text += &format!("N = {}, {}: {violation}\n", run.steps, run.mode);
+        }
+    }
+    text
 }
 
 /// Extra words for errors whose cause is often a unit mistake.

@@ -383,6 +383,7 @@ struct TaskSection {
     steps: OneOrMany<i64>,
     mode: OneOrMany<String>,
     master: String,
+    profile: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -678,7 +679,12 @@ fn resolve(
     if modes.is_empty() {
         return Err(field_error("task.mode", None, "give at least one mode"));
     }
-    let settings = planner_settings(&planner, duration)?;
+    let mut settings = planner_settings(&planner, duration)?;
+    if let Some(profile) = &task.profile {
+        settings.time_scaling = profile
+            .parse()
+            .map_err(|e: String| field_error("task.profile", None, e))?;
+    }
 
     // [[arms]]
     if arms.len() > MAX_ARMS {

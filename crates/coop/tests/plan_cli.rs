@@ -32,6 +32,11 @@ fn runs(task: &str, extra: &[&str]) -> Vec<Run> {
         "master_position_error_max_m",
         "master_orientation_error_max_rad",
         "sigma_min",
+        "duration_s",
+        "profile",
+        "within_limits",
+        "first_violation",
+        "peak_speed_ratio",
         "elapsed_s",
     ];
     value["runs"]
@@ -607,4 +612,71 @@ fn target_eps_p_finds_and_reports_the_smallest_n_per_mode() {
         "10",
     ]));
     assert!(stderr.contains("cannot be used with"), "{stderr}");
+}
+
+#[test]
+fn check_passes_the_paper_example_and_names_the_joint_and_instant_of_a_crossing() {
+    let out = stdout(&coop(&["check", "tasks/paper-rx90l.toml"]));
+    assert_eq!(
+        out.matches("every joint within its limits").count(),
+        3,
+        "{out}"
+    );
+    assert!(out.contains("peak speed (°/s)"), "{out}");
+    // The catalogue's task that drives the left arm's joint 5 out of its range at step 74 of
+    // 100 (t_f = 2 s): the check plans on past it and reports that first crossing.
+    let dir = Path::new(REPO).join("crates/coop/tests/bad_inputs");
+    let output = coop_in(&dir, &["check", "joint_limit_crossed.toml"]);
+    let stderr = failure(&output);
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    let expected =
+        "arm `left` joint 5 position -1.8414 rad beyond its limit -1.8326 rad at t = 1.4800 s";
+    assert!(
+        stdout.contains(&format!("first limit crossed: {expected}")),
+        "{stdout}"
+    );
+    assert!(stderr.contains(expected), "{stderr}");
+    for bad in [["--profile", "sine"], ["--duration", "0"], ["--steps", "0"]] {
+        let stderr = failure(&coop(&["check", "tasks/paper-rx90l.toml", bad[0], bad[1]]));
+        assert!(
+            stderr.contains(bad[0]) || stderr.contains("sine"),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn fastest_puts_the_binding_joint_at_its_speed_limit_for_every_profile() {
+    for profile in ["linear", "cubic", "quintic", "trapezoidal"] {
+        let value = json(&coop(&[
+            "plan",
+            "tasks/paper-rx90l.toml",
+            "--steps",
+            "400",
+            "--mode",
+            "newton",
+            "--profile",
+            profile,
+            "--fastest",
+            "--json",
+        ]));
+        let run = &value["runs"][0];
+        let ratio = run["peak_speed_ratio"].as_f64().unwrap();
+        assert!(ratio <= 1.0 && ratio > 0.999, "{profile}: {run}");
+        assert_eq!(run["within_limits"], true, "{profile}");
+        assert_eq!(run["profile"], profile);
+        assert!(run["duration_s"].as_f64().unwrap() < 3.0, "{run}");
+        assert!(run["eps_p_max_m"].as_f64().unwrap() < 1e-9);
+    }
+    // At the task's own t_f = 3 s the same plan uses a few percent of the speed limits.
+    let value = json(&coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--steps",
+        "400",
+        "--json",
+    ]));
+    let ratio = value["runs"][0]["peak_speed_ratio"].as_f64().unwrap();
+    assert!(ratio < 0.1, "{ratio}");
+    assert_eq!(value["runs"][0]["first_violation"], serde_json::Value::Null);
 }

@@ -49,6 +49,7 @@
 
 mod arm;
 mod conditioning;
+mod timing;
 
 use std::fmt;
 use std::str::FromStr;
@@ -61,6 +62,7 @@ use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
 use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
 
 pub use arm::ArmStepper;
+pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
 /// How each step's differentials are formed (see the crate docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -235,6 +237,9 @@ pub struct PlannerSettings {
     /// zero. `None` (the default) never does; `Some(0)` is refused. A re-initialisation
     /// allocates (the IK's solution list); the steps between stay allocation-free.
     pub reinit_every: Option<usize>,
+    /// The time profile `tau = s(t / t_f)`: the instants are evenly spaced in time, at
+    /// `tau_k = s(k / N)` ([`TimeScaling`]; the paper's is linear).
+    pub time_scaling: TimeScaling,
 }
 
 impl Default for PlannerSettings {
@@ -251,6 +256,7 @@ impl Default for PlannerSettings {
             sigma_tolerance: 0.02,
             metric_pairs: MetricPairs::All,
             reinit_every: None,
+            time_scaling: TimeScaling::Linear,
         }
     }
 }
@@ -395,6 +401,14 @@ pub trait StepVisitor {
 /// `()` discards every instant: for runs where only the [`RunSummary`] matters.
 impl StepVisitor for () {
     fn visit(&mut self, _: &StepView<'_>) {}
+}
+
+/// Two visitors at once, `a` first: e.g. an output writer and a [`LimitCheck`].
+impl<A: StepVisitor, B: StepVisitor> StepVisitor for (A, B) {
+    fn visit(&mut self, step: &StepView<'_>) {
+        self.0.visit(step);
+        self.1.visit(step);
+    }
 }
 
 impl<F: FnMut(&StepView<'_>)> StepVisitor for F {
@@ -777,7 +791,12 @@ pub fn plan(
     });
 
     for k in 0..n {
-        let tau_next = (k + 1) as f64 / n as f64;
+        let u_next = (k + 1) as f64 / n as f64;
+        let tau_next = if k + 1 == n {
+            1.0
+        } else {
+            settings.time_scaling.tau(u_next)
+        };
         let next = motion.world_from_master_grasp(tau_next);
         // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi).
         let xi_path = if settings.mode == Mode::OpenLoop {
@@ -787,8 +806,12 @@ pub fn plan(
         };
         // The RK modes integrate dq/dtau = J^-1 V_tool(tau) over [tau_k, tau_k+1]: the master
         // grasp frame's velocity at the start, middle and end of the segment.
-        let h = 1.0 / n as f64;
-        let tau = k as f64 * h;
+        let tau = if k == 0 {
+            0.0
+        } else {
+            settings.time_scaling.tau(k as f64 / n as f64)
+        };
+        let h = tau_next - tau;
         let velocities = match settings.mode {
             Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => [
                 motion.master_grasp_body_velocity(tau),
@@ -906,7 +929,7 @@ pub fn plan(
         summary.push(&metrics);
         visitor.visit(&StepView {
             step: k + 1,
-            t: tau_next * settings.duration,
+            t: u_next * settings.duration,
             tau: tau_next,
             q: &q,
             world_from_tool: &world_from_tool,

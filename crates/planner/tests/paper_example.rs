@@ -158,6 +158,56 @@ fn the_smallest_n_for_an_eps_p_target_meets_it_and_one_less_does_not() {
 }
 
 #[test]
+fn speeds_scale_as_one_over_t_f_and_the_fastest_t_f_meets_the_limit() {
+    // Issue 4, points 1-2: the joint path is the same for every t_f, so one plan gives the
+    // smallest t_f for each profile; a plan there has its binding joint at the limit.
+    use coop_planner::{LimitCheck, TimeScaling};
+    let (system, motion) = paper_system();
+    let branch = "right-up-noflip".parse().unwrap();
+    let initial = vec![InitialConfiguration::Branch(branch); 3];
+    for profile in TimeScaling::ALL {
+        let checked = |duration: f64| {
+            let settings = PlannerSettings {
+                steps: 200,
+                mode: Mode::Newton,
+                duration,
+                time_scaling: profile,
+                ..PlannerSettings::default()
+            };
+            let mut check = LimitCheck::new(&system);
+            plan(&system, &motion, &initial, &settings, &mut check).unwrap();
+            check
+        };
+        let slow = checked(3.0);
+        assert!(slow.first_violation().is_none());
+        let fastest = slow.fastest_duration(3.0).unwrap();
+        let fast = checked(fastest);
+        let peak = |c: &LimitCheck| {
+            c.joints()
+                .iter()
+                .flatten()
+                .filter_map(|j| j.speed_ratio())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            (peak(&slow) * 3.0 / fastest - peak(&fast)).abs() < 1e-9,
+            "{profile}"
+        );
+        assert!(
+            peak(&fast) <= 1.0 && peak(&fast) > 0.999,
+            "{profile}: {}",
+            peak(&fast)
+        );
+        assert!(fast.first_violation().is_none(), "{profile}");
+        // 1 % faster crosses a speed limit, and the check says which joint and when.
+        let too_fast = checked(fastest * 0.99);
+        let v = too_fast.first_violation().unwrap();
+        assert_eq!(v.kind, coop_planner::LimitKind::Velocity, "{profile}");
+        assert!(v.value.abs() > v.limit && v.t > 0.0 && v.t <= fastest);
+    }
+}
+
+#[test]
 fn newton_mode_is_exact_to_1e_9() {
     let (_, motion) = paper_system();
     let target = motion.world_from_master_grasp(1.0);

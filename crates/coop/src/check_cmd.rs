@@ -1,0 +1,132 @@
+//! `coop check`: plan a task and check every joint of every arm against its position, speed and
+//! acceleration limits (the paper's eq. 4a, 6a, 8a) along the time-parameterised plan; a table per
+//! run, and a non-zero exit status on the first limit crossed.
+
+use std::path::PathBuf;
+
+use anyhow::bail;
+use clap::Args;
+use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use coop::planner::{Mode, TimeScaling};
+use coop::task::load_task;
+
+use crate::plan_cmd::{describe_violation, plan_checked};
+
+/// Arguments of `coop check`.
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Task file (TOML; format in docs/task-format.md).
+    task: PathBuf,
+    /// Number of steps N (default: the task's largest).
+    #[arg(long, value_name = "N")]
+    steps: Option<usize>,
+    /// Modes to check, comma-separated (default: the task's `mode`).
+    #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
+    mode: Option<Vec<Mode>>,
+    /// Time profile tau(t) (default: the task's `profile`, or linear).
+    #[arg(long, value_name = "PROFILE")]
+    profile: Option<TimeScaling>,
+    /// t_f (s) instead of the task's duration.
+    #[arg(long, value_name = "SECONDS")]
+    duration: Option<f64>,
+}
+
+/// Runs `coop check`: prints the tables, fails on a violation.
+pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
+    let mut task = load_task(&args.task)?;
+    if let Some(profile) = args.profile {
+        task.settings.time_scaling = profile;
+    }
+    if let Some(duration) = args.duration {
+        if !(duration.is_finite() && duration > 0.0) {
+            bail!("--duration: t_f must be a positive number of seconds, got {duration}");
+        }
+        task.duration = duration;
+    }
+    let n = match args.steps {
+        Some(n) if (1..=coop::planner::MAX_STEPS).contains(&n) => n,
+        Some(n) => bail!("--steps: {}", coop::task::steps_message(n as i128)),
+        None => task.steps.iter().copied().max().unwrap_or(400),
+    };
+    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    let mut text = String::new();
+    let mut violations = Vec::new();
+    for mode in modes {
+        let mut settings = task.settings(n, mode);
+        // The check reports a position limit crossed with its instant instead of stopping.
+        settings.check_joint_limits = false;
+        let (result, (), check) = plan_checked(&task, &settings, ());
+        // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
+        // the grasp is out of reach) is reported with the limit crossed first: the table shows
+        // the plan up to the failure.
+        let failure = match (result, check.first_violation()) {
+            (Ok(_), _) => None,
+            (Err(e), Some(_)) => Some(e.to_string()),
+            (Err(e), None) => bail!(
+                "task {} ({}), {mode}, N = {n}: {e}",
+                task.name,
+                task.source.display()
+            ),
+        };
+        text += &format!(
+            "{mode}, N = {n}, t_f = {} s, {} profile:\n",
+            settings.duration, settings.time_scaling
+        );
+        let mut table = Table::new();
+        table.load_style(UTF8_FULL_CONDENSED);
+        table.set_header([
+            "arm",
+            "joint",
+            "range used (°)",
+            "limits (°)",
+            "margin (°)",
+            "peak speed (°/s)",
+            "limit (°/s)",
+            "speed %",
+            "peak accel. (°/s²)",
+            "limit (°/s²)",
+        ]);
+        for (arm, joints) in task.arms.iter().zip(check.joints()) {
+            for (j, joint) in joints.iter().enumerate() {
+                let deg = |x: f64| format!("{:.2}", x.to_degrees());
+                let optional = |x: Option<f64>| x.map_or("-".to_owned(), deg);
+                table.add_row(vec![
+                    arm.name.clone(),
+                    (j + 1).to_string(),
+                    format!("{} .. {}", deg(joint.min), deg(joint.max)),
+                    format!("{} .. {}", deg(joint.limits.lower), deg(joint.limits.upper)),
+                    deg(joint.position_margin()),
+                    deg(joint.peak_speed),
+                    optional(joint.limits.velocity),
+                    joint
+                        .speed_ratio()
+                        .map_or("-".to_owned(), |r| format!("{:.1}", r * 100.0)),
+                    deg(joint.peak_acceleration),
+                    optional(joint.limits.acceleration),
+                ]);
+            }
+        }
+        text += &format!("{table}\n");
+        match check.first_violation() {
+            Some(v) => {
+                let words = describe_violation(&task, v);
+                text += &format!("first limit crossed: {words}\n");
+                if let Some(failure) = &failure {
+                    text += &format!("after which the plan stopped: {failure}\n");
+                }
+                text += "\n";
+                violations.push(format!("{mode}, N = {n}: {words}"));
+            }
+            None => text += "every joint within its limits\n\n",
+        }
+    }
+    crate::plan_cmd::print(&text)?;
+    if !violations.is_empty() {
+        bail!(
+            "task {}: limits crossed ({})",
+            task.name,
+            violations.join("; ")
+        );
+    }
+    Ok(())
+}
