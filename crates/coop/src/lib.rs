@@ -9,4 +9,5 @@ pub use coop_metrics as metrics;
 pub use coop_planner as planner;
 
 pub mod generate;
+pub mod layout;
 pub mod task;

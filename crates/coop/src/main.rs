@@ -11,6 +11,7 @@ use coop_kinematics::{ArmModel, ChainSelection, load_robot};
 
 mod check_cmd;
 mod ik_cmd;
+mod layout_cmd;
 mod output;
 mod plan_cmd;
 
@@ -37,6 +38,9 @@ enum Command {
     /// Plan a task and check every joint against its position, speed and acceleration limits
     /// along the time-parameterised plan: a table per mode; exit status 1 on a limit crossed.
     Check(check_cmd::CheckArgs),
+    /// Search the slaves' base placements on a grid for the feasible layout that keeps the
+    /// arms best conditioned (the largest smallest sigma_min along the path).
+    Layout(layout_cmd::LayoutArgs),
     /// Print a robot model as a table (joints, DH parameters or URDF origins, limits).
     Robot {
         #[command(flatten)]
@@ -120,6 +124,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     match command {
         Command::Plan(args) => plan_cmd::run(&args)?,
         Command::Check(args) => check_cmd::run(&args)?,
+        Command::Layout(args) => layout_cmd::run(&args)?,
         Command::Robot { robot, json } => {
             let model = robot.load()?;
             if json {

@@ -1,0 +1,231 @@
+//! `coop layout`: search the slaves' base placements on a grid for the best-conditioned feasible
+//! layout ([`coop::layout`]), print the best ones and optionally write the best as a task file.
+
+use std::io::IsTerminal as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, bail};
+use clap::Args;
+use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use coop::layout::{self, Evaluation, LayoutAxis, LayoutKey};
+use coop::task::{Task, load_task};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Arguments of `coop layout`.
+#[derive(Args, Debug)]
+pub struct LayoutArgs {
+    /// Task file (TOML; format in docs/task-format.md).
+    task: PathBuf,
+    /// The grid: KEY=START:STOP:COUNT items, comma-separated. KEY is `h` (every slave's base
+    /// x, m), `b` (every slave's base |y|, m, each keeping its side), or ARM.x, ARM.y (m),
+    /// ARM.yaw_deg for one arm's base.
+    #[arg(long, value_name = "GRID")]
+    grid: String,
+    /// Steps N of each candidate's plan (newton mode).
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    steps: usize,
+    /// How many of the best layouts to list.
+    #[arg(long, value_name = "K", default_value_t = 10)]
+    top: usize,
+    /// Write the best layout as a task file (the task with the slaves' bases moved).
+    #[arg(long, value_name = "FILE")]
+    write: Option<PathBuf>,
+    /// With --write: replace FILE if it is there.
+    #[arg(long, requires = "write")]
+    force: bool,
+    /// Run the candidates on this many threads (default: rayon's, one per core). The ranking is
+    /// the same on any number.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// No progress bar (there is none anyway when standard error is not a terminal).
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The task's own value of each axis.
+fn current_values(task: &Task, axes: &[LayoutAxis]) -> Vec<f64> {
+    let master = task.system.master();
+    let bases: Vec<_> = task
+        .system
+        .arms()
+        .iter()
+        .map(|a| a.world_from_base)
+        .collect();
+    let first_slave = (0..bases.len()).find(|&i| i != master).unwrap_or(0);
+    axes.iter()
+        .map(|axis| match axis.key {
+            LayoutKey::H => bases[first_slave].translation.x,
+            LayoutKey::B => bases[first_slave].translation.y.abs(),
+            LayoutKey::X(i) => bases[i].translation.x,
+            LayoutKey::Y(i) => bases[i].translation.y,
+            LayoutKey::YawDeg(i) => bases[i].rotation.euler_angles().2.to_degrees(),
+        })
+        .collect()
+}
+
+/// Runs `coop layout`.
+pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
+    let task = load_task(&args.task)?;
+    let axes = layout::parse_grid(&task, &args.grid).map_err(|e| anyhow::anyhow!("--grid: {e}"))?;
+    if !(1..=coop::planner::MAX_STEPS).contains(&args.steps) {
+        bail!("--steps: {}", coop::task::steps_message(args.steps as i128));
+    }
+    if let Some(file) = &args.write
+        && file.exists()
+        && !args.force
+    {
+        bail!(
+            "--write {}: the file is already there; pass --force to replace it",
+            file.display()
+        );
+    }
+    let count = layout::candidate_count(&axes);
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} layouts, {eta} left")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar
+    };
+    let search = || layout::search(&task, &axes, args.steps, &|| bar.inc(1));
+    let evaluations = match args.threads {
+        None => search(),
+        Some(k) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::from(k))
+            .build()
+            .context("--threads: cannot start the thread pool")?
+            .install(search),
+    };
+    bar.finish_and_clear();
+    let own_values = current_values(&task, &axes);
+    let own = layout::evaluate(
+        &task,
+        &task
+            .system
+            .arms()
+            .iter()
+            .map(|a| a.world_from_base)
+            .collect::<Vec<_>>(),
+        args.steps,
+        own_values,
+    );
+    let ranking = layout::ranking(&evaluations);
+    let mut text = format!(
+        "task {}: {count} layouts on the grid, {} feasible (newton, N = {}); score = the smallest \
+         sigma_min of any arm along the path\n",
+        task.name,
+        ranking.len(),
+        args.steps
+    );
+    let mut table = Table::new();
+    table.load_style(UTF8_FULL_CONDENSED);
+    let mut header = vec!["rank".to_owned()];
+    header.extend(axes.iter().map(|a| a.name.clone()));
+    header.push("min σ_min".into());
+    header.extend(task.arms.iter().map(|a| format!("σ_min {}", a.name)));
+    table.set_header(header);
+    let row = |label: String, e: &Evaluation| {
+        let mut row = vec![label];
+        row.extend(e.values.iter().map(|v| format!("{v:.4}")));
+        match (e.score(), &e.sigma_min) {
+            (Some(score), Some(sigmas)) => {
+                row.push(format!("{score:.4}"));
+                row.extend(sigmas.iter().map(|s| format!("{s:.4}")));
+            }
+            _ => row.push(e.infeasible.clone().unwrap_or_default()),
+        }
+        row
+    };
+    for (rank, &i) in ranking.iter().take(args.top).enumerate() {
+        table.add_row(row((rank + 1).to_string(), &evaluations[i]));
+    }
+    table.add_row(row("task's own".into(), &own));
+    text += &format!("{table}\n");
+    match (ranking.first(), own.score()) {
+        (Some(&best), Some(own_score)) => {
+            let best_score = evaluations[best].score().unwrap_or(f64::NAN);
+            text += &format!(
+                "best: {:.4} against the task's own {own_score:.4} ({:+.1} %)\n",
+                best_score,
+                (best_score / own_score - 1.0) * 100.0
+            );
+        }
+        (None, _) => text += "no feasible layout on this grid\n",
+        (Some(_), None) => text += "the task's own layout is not feasible\n",
+    }
+    if let (Some(file), Some(&best)) = (&args.write, ranking.first()) {
+        let best = &evaluations[best];
+        write_task(
+            &task,
+            &args.task,
+            file,
+            &layout::bases(&task, &axes, &best.values),
+            &args.grid,
+        )?;
+        text += &format!("wrote the best layout to {}\n", file.display());
+    }
+    crate::plan_cmd::print(&text)?;
+    if args.write.is_some() && ranking.is_empty() {
+        bail!("--write: no feasible layout on this grid, nothing written");
+    }
+    Ok(())
+}
+
+/// The task file with every arm's `base` replaced by `bases` (robot paths rewritten so that they
+/// resolve from the new file's directory).
+fn write_task(
+    task: &Task,
+    source: &Path,
+    file: &Path,
+    bases: &[coop::se3::Isometry3<f64>],
+    grid: &str,
+) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(source)
+        .with_context(|| format!("cannot read {}", source.display()))?;
+    let mut doc: toml::Table = toml::from_str(&text)?;
+    let same_directory = {
+        let dir = |p: &Path| {
+            std::fs::canonicalize(
+                p.parent()
+                    .filter(|d| !d.as_os_str().is_empty())
+                    .unwrap_or(Path::new(".")),
+            )
+            .ok()
+        };
+        dir(source).is_some() && dir(source) == dir(file)
+    };
+    let Some(toml::Value::Array(arms)) = doc.get_mut("arms") else {
+        bail!("{}: no [[arms]]", source.display());
+    };
+    for ((arm, base), resolved) in arms.iter_mut().zip(bases).zip(&task.arms) {
+        let Some(arm) = arm.as_table_mut() else {
+            continue;
+        };
+        arm.insert("base".into(), toml::Value::Table(layout::pose_table(base)));
+        if !same_directory && !resolved.embedded {
+            let path = std::fs::canonicalize(&resolved.robot_file)
+                .unwrap_or_else(|_| resolved.robot_file.clone());
+            arm.insert(
+                "robot".into(),
+                toml::Value::String(path.display().to_string()),
+            );
+        }
+    }
+    if let Some(toml::Value::Table(section)) = doc.get_mut("task")
+        && let Some(toml::Value::String(name)) = section.get_mut("name")
+    {
+        *name = format!("{name}-layout");
+    }
+    let header = format!(
+        "# Generated by `coop layout {} --grid \"{grid}\"`: the task with the slaves' bases at\n\
+         # the best-conditioned feasible layout of the grid (docs/task-format.md).\n\n",
+        source.display()
+    );
+    let body = toml::to_string(&doc)?;
+    std::fs::write(file, header + &body)
+        .with_context(|| format!("--write {}: cannot write the file", file.display()))?;
+    Ok(())
+}
