@@ -46,7 +46,8 @@ pub struct PlanArgs {
     /// this (m), report it, and run that N.
     #[arg(long, value_name = "METRES", conflicts_with = "steps")]
     target_eps_p: Option<f64>,
-    /// Make another arm the master: its name, or its position in [[arms]] from 0.
+    /// Make another arm the master: its name, or its position in [[arms]] from 0; `auto` picks
+    /// the one with the smallest open-loop drift and says by how much they differ.
     #[arg(long, value_name = "NAME|INDEX")]
     master: Option<String>,
     /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and task.json here
@@ -101,7 +102,9 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     if let Some(profile) = args.profile {
         task.settings.time_scaling = profile;
     }
-    if let Some(master) = &args.master {
+    if args.master.as_deref() == Some("auto") {
+        task = auto_master(task)?;
+    } else if let Some(master) = &args.master {
         let Some(index) = task.arm_index(master) else {
             let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
             bail!(
@@ -211,6 +214,62 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     } else {
         print(&format!("{}\n{}", title(&task), runs_table(&task, &runs)))
     }
+}
+
+/// `--master auto`: the master with the smallest open-loop eps_p at the task's largest N, with a
+/// report of every candidate on standard error. In coop each arm's open-loop differential is the
+/// exact twist of its own desired segment (eq. 18 on `log(G_k^-1 G_k+1)`), so the master only
+/// names the frame the motion is written in and the candidates differ at rounding level; the
+/// report says so when it is the case.
+fn auto_master(task: Task) -> anyhow::Result<Task> {
+    let n = task.steps.iter().copied().max().unwrap_or(400);
+    let mut drifts = Vec::with_capacity(task.arms.len());
+    for index in 0..task.arms.len() {
+        let candidate = task.with_master(index)?;
+        let summary = plan(
+            &candidate.system,
+            &candidate.motion,
+            &candidate.initial,
+            &candidate.settings(n, Mode::OpenLoop),
+            &mut (),
+        )
+        .map_err(|e| run_error(&candidate, Mode::OpenLoop, n, &e))?;
+        drifts.push((summary.metrics.eps_p.max, index, candidate));
+    }
+    let best = drifts
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.0.total_cmp(&b.1.0).then(a.0.cmp(&b.0)))
+        .map(|(k, _)| k)
+        .unwrap_or(0);
+    let (lowest, highest) = drifts.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+        (lo.min(d.0), hi.max(d.0))
+    });
+    let mut report = format!("--master auto: open-loop max eps_p at N = {n} with each master:");
+    for (drift, index, _) in &drifts {
+        report += &format!(" {} {:.6e} m;", task.arms[*index].name, drift);
+    }
+    let spread = (highest - lowest) / lowest.max(f64::MIN_POSITIVE);
+    // Differences at rounding level choose nothing: the task's own master stays.
+    let best = if spread < 1e-6 {
+        task.system.master()
+    } else {
+        best
+    };
+    let name = &task.arms[drifts[best].1].name;
+    report += &if spread < 1e-6 {
+        format!(
+            " the same to {spread:.1e} (relative): each arm's differential is the exact twist of \
+             its own segment, so the master only names the frame; keeping {name}"
+        )
+    } else {
+        format!(
+            " {name} drifts least ({:.1} % below the largest)",
+            spread * 100.0
+        )
+    };
+    eprintln!("{report}");
+    Ok(drifts.swap_remove(best).2)
 }
 
 /// `coop` with no arguments: the paper's Sec. 4 example (embedded, robots included) for its N

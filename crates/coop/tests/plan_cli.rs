@@ -680,3 +680,32 @@ fn fastest_puts_the_binding_joint_at_its_speed_limit_for_every_profile() {
     assert!(ratio < 0.1, "{ratio}");
     assert_eq!(value["runs"][0]["first_violation"], serde_json::Value::Null);
 }
+
+#[test]
+fn master_auto_reports_every_candidate_and_keeps_the_master_when_they_tie() {
+    // Every arm's open-loop differential is the exact twist of its own segment, so the drift
+    // does not depend on the master beyond rounding: auto reports that and keeps R1.
+    let output = coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--master",
+        "auto",
+        "--steps",
+        "40",
+        "--mode",
+        "open-loop",
+    ]);
+    let out = stdout(&output);
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(out.contains("(master R1)"), "{out}");
+    for arm in ["R1", "R2", "R3"] {
+        assert!(
+            stderr.contains(&format!(" {arm} 2.564180e-4 m;")),
+            "{stderr}"
+        );
+    }
+    assert!(
+        stderr.contains("the master only names the frame; keeping R1"),
+        "{stderr}"
+    );
+}
