@@ -168,6 +168,10 @@ impl JointUse {
 /// A [`StepVisitor`] that checks every joint of every arm against its position, velocity and
 /// acceleration limits along a plan (velocities and accelerations by first and second
 /// differences of the instants, evenly spaced in time), and keeps the first violation.
+///
+/// The plan is taken as it is: the jump from rest to the first segment's speed (and back at the
+/// end) is not counted as an acceleration. Under the linear profile that jump is the segment
+/// speed itself; the cubic, quintic and trapezoidal profiles start and stop at zero speed.
 #[derive(Clone, Debug)]
 pub struct LimitCheck {
     joints: Vec<[JointUse; 6]>,
