@@ -27,7 +27,7 @@
 #![deny(missing_docs)]
 
 use coop_grasp::CooperativeSystem;
-use coop_se3::Isometry3;
+use coop_se3::{Isometry3, UnitQuaternion};
 
 /// The errors of one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -161,7 +161,7 @@ impl MetricsTable {
             };
             let actual = tool_i_from_world * world_from_tool[j];
             sum_p += (actual.translation.vector - desired.translation.vector).norm_squared();
-            let angle = actual.rotation.angle_to(&desired.rotation);
+            let angle = angle_between(&actual.rotation, &desired.rotation);
             sum_o += angle * angle;
         }
         (sum_p.sqrt(), sum_o.sqrt())
@@ -183,10 +183,29 @@ impl MetricsTable {
             master_position_error: (actual.translation.vector
                 - desired_world_from_master_grasp.translation.vector)
                 .norm(),
-            master_orientation_error: actual
-                .rotation
-                .angle_to(&desired_world_from_master_grasp.rotation),
+            master_orientation_error: angle_between(
+                &actual.rotation,
+                &desired_world_from_master_grasp.rotation,
+            ),
         }
+    }
+}
+
+/// The angle of the rotation from `a` to `b`, `2 atan2(|v|, |w|)` of the quaternion `b a^-1`
+/// (nalgebra's `angle_to`), with the arctangent replaced by its series when the ratio is below
+/// 1e-3: the errors of a plan are small angles, and there `x - x^3/3 + x^5/5 - x^7/7` is exact
+/// to rounding (the next term is 1e-24 relative) at a fraction of `atan2`'s cost.
+#[inline]
+pub fn angle_between(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    let q = b * a.inverse();
+    let w = q.quaternion().scalar().abs();
+    let s = q.quaternion().imag().norm();
+    if s < 1e-3 * w {
+        let x = s / w;
+        let x2 = x * x;
+        2.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 / 7.0)))
+    } else {
+        2.0 * s.atan2(w)
     }
 }
 
@@ -334,6 +353,28 @@ mod tests {
         let target = Isometry3::translation(0.5, 0.0, 0.503);
         let m = step_metrics(&s, &tools, &target);
         assert!((m.master_position_error - 3e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn angle_between_agrees_with_nalgebra_to_rounding_at_every_size() {
+        let axis = coop_se3::Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        let a = UnitQuaternion::from_euler_angles(0.4, -0.2, 1.1);
+        for exponent in -14..=0 {
+            for mantissa in [1.0, 3.7, 9.99] {
+                let angle = mantissa * 10f64.powi(exponent);
+                if angle > std::f64::consts::PI {
+                    continue;
+                }
+                let b = UnitQuaternion::from_axis_angle(&axis, angle) * a;
+                let ours = angle_between(&a, &b);
+                let theirs = a.angle_to(&b);
+                assert!(
+                    (ours - theirs).abs() <= 4.0 * f64::EPSILON * theirs.max(1e-300) + 1e-30,
+                    "{angle}: {ours} vs {theirs}"
+                );
+            }
+        }
+        assert_eq!(angle_between(&a, &a), 0.0);
     }
 
     #[test]
