@@ -240,12 +240,6 @@ impl LimitCheck {
         }
         needed.map(|t| t * (1.0 + 1e-12))
     }
-
-    fn violate(&mut self, violation: Violation) {
-        if self.first_violation.is_none() {
-            self.first_violation = Some(violation);
-        }
-    }
 }
 
 impl StepVisitor for LimitCheck {
@@ -268,27 +262,27 @@ impl StepVisitor for LimitCheck {
                 joint.peak_speed = joint.peak_speed.max(speed.abs());
                 joint.peak_acceleration = joint.peak_acceleration.max(acceleration.abs());
                 let limits = joint.limits;
-                let mut found = Vec::new();
-                if !limits.contains(value) {
+                // In the order of `first_violation`: position, velocity, acceleration.
+                let position = (!limits.contains(value)).then(|| {
                     let limit = if value < limits.lower {
                         limits.lower
                     } else {
                         limits.upper
                     };
-                    found.push((LimitKind::Position, value, limit));
-                }
-                if let Some(v) = limits.velocity
-                    && speed.abs() > v
+                    (LimitKind::Position, value, limit)
+                });
+                let velocity = limits
+                    .velocity
+                    .filter(|&v| speed.abs() > v)
+                    .map(|v| (LimitKind::Velocity, speed, v));
+                let acceleration = limits
+                    .acceleration
+                    .filter(|&a| acceleration.abs() > a)
+                    .map(|a| (LimitKind::Acceleration, acceleration, a));
+                if self.first_violation.is_none()
+                    && let Some((kind, value, limit)) = position.or(velocity).or(acceleration)
                 {
-                    found.push((LimitKind::Velocity, speed, v));
-                }
-                if let Some(a) = limits.acceleration
-                    && acceleration.abs() > a
-                {
-                    found.push((LimitKind::Acceleration, acceleration, a));
-                }
-                for (kind, value, limit) in found {
-                    self.violate(Violation {
+                    self.first_violation = Some(Violation {
                         arm,
                         joint: j + 1,
                         t: step.t,
