@@ -98,7 +98,13 @@ impl SigmaMonitor {
 /// The exact smallest singular value (fixed-size SVD, no allocation); NaN for a matrix with a
 /// non-finite entry.
 pub(crate) fn exact(j: &Matrix6<f64>) -> f64 {
-    exact_with_vector(j).0
+    const MAX_ITERATIONS: usize = 1000;
+    if !j.iter().all(|x| x.is_finite()) {
+        return f64::NAN;
+    }
+    // Singular values only: no vectors to accumulate.
+    j.try_svd_unordered(false, false, f64::EPSILON, MAX_ITERATIONS)
+        .map_or(f64::NAN, |svd| svd.singular_values.min())
 }
 
 /// The exact smallest singular value and its unit right singular vector. The SVD's iterations

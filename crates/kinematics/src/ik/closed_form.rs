@@ -771,17 +771,19 @@ impl SphericalWristIk {
         base_from_tool: &Isometry3<f64>,
         branch: Branch,
     ) -> Result<BranchSolution, IkError> {
-        let solutions = self.solve(base_from_tool)?;
-        let found: Vec<String> = solutions.iter().map(|s| s.branch.to_string()).collect();
-        solutions
-            .into_iter()
-            .find(|s| s.branch == branch)
-            .ok_or_else(|| IkError::NoSolution {
-                reason: format!(
-                    "in branch {branch}: the target is reached only in branches {}",
-                    found.join(", ")
-                ),
-            })
+        let mut solutions = self.solve(base_from_tool)?;
+        match solutions.iter().position(|s| s.branch == branch) {
+            Some(k) => Ok(solutions.swap_remove(k)),
+            None => {
+                let found: Vec<String> = solutions.iter().map(|s| s.branch.to_string()).collect();
+                Err(IkError::NoSolution {
+                    reason: format!(
+                        "in branch {branch}: the target is reached only in branches {}",
+                        found.join(", ")
+                    ),
+                })
+            }
+        }
     }
 
     /// The solution within the joint limits nearest to `q_reference` (Euclidean joint distance),
