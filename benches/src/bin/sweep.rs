@@ -50,7 +50,7 @@ const RING_MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
 /// Plans in the parallel-batch measurement, the threads it uses, and its repetitions.
 const BATCH_PLANS: usize = 16;
 const BATCH_THREADS: usize = 2;
-const BATCH_REPETITIONS: usize = 5;
+const BATCH_REPETITIONS: usize = 9;
 
 /// One row of the arm-count table.
 struct RingRow {

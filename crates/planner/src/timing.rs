@@ -245,15 +245,16 @@ impl LimitCheck {
 impl StepVisitor for LimitCheck {
     fn visit(&mut self, step: &StepView<'_>) {
         let dt = step.t - self.previous_t;
+        let (per_dt, per_dt2) = (1.0 / dt, 1.0 / (dt * dt));
         for (arm, q) in step.q.iter().enumerate() {
             for (j, &value) in q.iter().enumerate() {
                 let (speed, acceleration) = match self.seen {
                     0 => (0.0, 0.0),
-                    1 => ((value - self.previous[arm][j]) / dt, 0.0),
+                    1 => ((value - self.previous[arm][j]) * per_dt, 0.0),
                     _ => (
-                        (value - self.previous[arm][j]) / dt,
+                        (value - self.previous[arm][j]) * per_dt,
                         (value - 2.0 * self.previous[arm][j] + self.before_previous[arm][j])
-                            / (dt * dt),
+                            * per_dt2,
                     ),
                 };
                 let joint = &mut self.joints[arm][j];
@@ -261,27 +262,29 @@ impl StepVisitor for LimitCheck {
                 joint.max = joint.max.max(value);
                 joint.peak_speed = joint.peak_speed.max(speed.abs());
                 joint.peak_acceleration = joint.peak_acceleration.max(acceleration.abs());
+                // Unknown speed and acceleration limits are infinite here: one comparison each.
                 let limits = joint.limits;
-                // In the order of `first_violation`: position, velocity, acceleration.
-                let position = (!limits.contains(value)).then(|| {
-                    let limit = if value < limits.lower {
-                        limits.lower
-                    } else {
-                        limits.upper
-                    };
-                    (LimitKind::Position, value, limit)
-                });
-                let velocity = limits
-                    .velocity
-                    .filter(|&v| speed.abs() > v)
-                    .map(|v| (LimitKind::Velocity, speed, v));
-                let acceleration = limits
-                    .acceleration
-                    .filter(|&a| acceleration.abs() > a)
-                    .map(|a| (LimitKind::Acceleration, acceleration, a));
+                let (v_max, a_max) = (
+                    limits.velocity.unwrap_or(f64::INFINITY),
+                    limits.acceleration.unwrap_or(f64::INFINITY),
+                );
+                let outside = !limits.contains(value);
                 if self.first_violation.is_none()
-                    && let Some((kind, value, limit)) = position.or(velocity).or(acceleration)
+                    && (outside || speed.abs() > v_max || acceleration.abs() > a_max)
                 {
+                    // In the order of `first_violation`: position, velocity, acceleration.
+                    let (kind, value, limit) = if outside {
+                        let bound = if value < limits.lower {
+                            limits.lower
+                        } else {
+                            limits.upper
+                        };
+                        (LimitKind::Position, value, bound)
+                    } else if speed.abs() > v_max {
+                        (LimitKind::Velocity, speed, v_max)
+                    } else {
+                        (LimitKind::Acceleration, acceleration, a_max)
+                    };
                     self.first_violation = Some(Violation {
                         arm,
                         joint: j + 1,
