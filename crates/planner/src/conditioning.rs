@@ -72,19 +72,23 @@ impl SigmaMonitor {
                 return weyl;
             }
             // A new certificate, a quarter of the tolerance below the upper bound, so that
-            // Weyl's bound from it lasts for the next steps.
-            let lower = upper * (1.0 - 0.25 * tolerance);
-            if lower >= 2.0 * threshold
-                && let Some(l) = cholesky6(&gram_lower(j, lower * lower))
-            {
-                let w = cholesky6_solve(&l, &self.v);
-                let norm = w.norm();
-                if norm.is_finite() && norm > 0.0 {
-                    self.v = w / norm;
+            // Weyl's bound from it lasts for the next steps; failing that (v has drifted from
+            // the smallest direction, as when two singular values come close), the whole
+            // tolerance below it, which is still a valid report and far cheaper than an SVD.
+            for fraction in [0.25, 1.0] {
+                let lower = upper * (1.0 - fraction * tolerance);
+                if lower >= 2.0 * threshold
+                    && let Some(l) = cholesky6(&gram_lower(j, lower * lower))
+                {
+                    let w = cholesky6_solve(&l, &self.v);
+                    let norm = w.norm();
+                    if norm.is_finite() && norm > 0.0 {
+                        self.v = w / norm;
+                    }
+                    self.j_ref = *j;
+                    self.lower_ref = lower;
+                    return lower;
                 }
-                self.j_ref = *j;
-                self.lower_ref = lower;
-                return lower;
             }
         }
         let (sigma, v) = exact_with_vector(j);
