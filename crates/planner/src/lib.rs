@@ -4,7 +4,7 @@
 //! Step 0 solves each arm's initial configuration by IK (the branch chosen per arm); Step 1
 //! decomposes the motion by eq. (12) ([`Motion`]); the motion is cut into N elementary segments;
 //! at each one every arm's tool-frame differential comes from eq. (18) and its joint increments
-//! from eq. (20) with its body Jacobian; Step 5 updates `q <- q + dq`. Three [`Mode`]s:
+//! from eq. (20) with its body Jacobian; Step 5 updates `q <- q + dq`. The [`Mode`]s:
 //!
 //! - [`Mode::OpenLoop`], the paper: each arm's differential is that of the *desired* path,
 //!   `xi_i,k = Ad(tool_from_master_grasp_i) log(G(tau_k)^-1 G(tau_k+1))`, so the linearisation
@@ -14,7 +14,15 @@
 //!   so errors do not accumulate (eps_p ~ 1/N^2);
 //! - [`Mode::Newton`]: closed-loop, iterated at each instant until every arm's pose residual is
 //!   below a tolerance: the "reference to the inverse geometric model" the paper's conclusion asks
-//!   for (errors at rounding level).
+//!   for (errors at rounding level);
+//! - [`Mode::OpenLoopRk2`], [`Mode::OpenLoopRk4`]: open loop on the joint-space equation
+//!   `dq/dtau = J_body(q)^-1 V_tool(tau)` with the midpoint and classical Runge-Kutta rules
+//!   (errors ~ 1/N^2 and 1/N^4).
+//!
+//! Beyond the paper: [`TimeScaling`] profiles for `tau(t)`, a joint-limit check of the
+//! time-parameterised plan and the fastest `t_f` under the limits ([`LimitCheck`]), periodic
+//! re-initialisation by IK (`PlannerSettings::reinit_every`), the smallest N for an eps_p target
+//! ([`smallest_steps_for_eps_p`]), and the per-arm step on its own ([`ArmStepper`]).
 //!
 //! The planner streams: [`plan`] calls a [`StepVisitor`] once per instant with a view of the
 //! state, so N = 10^6 needs no memory for the path; [`PlanCollector`] is the visitor that keeps it.
@@ -498,8 +506,9 @@ impl StepVisitor for PlanCollector {
 }
 
 /// The most steps N one plan takes: 10^7. At about 0.5 us per arm-step that is seconds per arm
-/// (docs/performance.md), and the open-loop error has long reached rounding level (it falls as
-/// 1/N); a larger N is a typing mistake, and refusing it keeps a run from hanging for days.
+/// (docs/performance.md), and even the paper's open loop is then within 3e-8 m on its example
+/// (its error falls as 1/N); a larger N is a typing mistake, and refusing it keeps a run from
+/// hanging for days.
 pub const MAX_STEPS: usize = 10_000_000;
 
 /// The most Newton iterations allowed per step: 1000. Newton converges quadratically; when 20
