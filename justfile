@@ -31,3 +31,7 @@ ci:
 # fuzz one target (task, dh, urdf, plan) for SECONDS; needs nightly + cargo-fuzz (docs/reliability.md)
 fuzz TARGET SECONDS="600":
     fuzz/run {{TARGET}} {{SECONDS}}
+
+# the figures of the paper example (docs/figures/*.svg, shown in the README), regenerated
+figures:
+    cargo run --release -- report tasks/paper-rx90l.toml --out docs/figures --force

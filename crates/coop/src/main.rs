@@ -14,6 +14,7 @@ mod ik_cmd;
 mod layout_cmd;
 mod output;
 mod plan_cmd;
+mod report_cmd;
 
 /// Cooperative multi-arm motion planning (coop).
 ///
@@ -41,6 +42,9 @@ enum Command {
     /// Search the slaves' base placements on a grid for the feasible layout that keeps the
     /// arms best conditioned (the largest smallest sigma_min along the path).
     Layout(layout_cmd::LayoutArgs),
+    /// Plot a task's plans as SVG files: eps_p against time for every run (the paper's Fig. 7),
+    /// eps_o, each arm's joints with their limits and each arm's sigma_min.
+    Report(report_cmd::ReportArgs),
     /// Print a robot model as a table (joints, DH parameters or URDF origins, limits).
     Robot {
         #[command(flatten)]
@@ -125,6 +129,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Plan(args) => plan_cmd::run(&args)?,
         Command::Check(args) => check_cmd::run(&args)?,
         Command::Layout(args) => layout_cmd::run(&args)?,
+        Command::Report(args) => report_cmd::run(&args)?,
         Command::Robot { robot, json } => {
             let model = robot.load()?;
             if json {

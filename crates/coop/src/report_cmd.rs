@@ -1,0 +1,339 @@
+//! `coop report`: plots of a task's plans as SVG files (issue "Pictures", first part): the
+//! paper's Fig. 7 (eps_p against time, one curve per run), the relative-orientation error, each
+//! arm's joint angles with their limits, and each arm's smallest singular value.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, bail};
+use clap::Args;
+use coop::planner::{Mode, StepView};
+use coop::task::{Task, load_task};
+use plotters::prelude::*;
+
+use crate::plan_cmd::plan_checked;
+
+/// Arguments of `coop report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Task file (TOML; format in docs/task-format.md).
+    task: PathBuf,
+    /// Write the figures here (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Numbers of steps N, comma-separated (default: the task's `steps`).
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    steps: Option<Vec<usize>>,
+    /// Modes, comma-separated (default: the task's `mode`).
+    #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
+    mode: Option<Vec<Mode>>,
+    /// Replace figures that are already in DIR.
+    #[arg(long)]
+    force: bool,
+}
+
+/// The figures `coop report` writes, besides one `joints-arm<i>.svg` per arm.
+pub const FIGURES: [&str; 3] = ["fig7-eps-p.svg", "eps-o.svg", "sigma-min.svg"];
+
+/// The most points drawn per curve: longer runs are thinned to it, keeping each bin's largest
+/// error so that no peak is lost.
+const POINTS_PER_CURVE: usize = 2000;
+
+/// Smallest error drawn on the log axes (exact zeros would have no place on them).
+const FLOOR: f64 = 1e-16;
+
+/// What one run left for the figures.
+struct Series {
+    label: String,
+    t: Vec<f64>,
+    eps_p_mm: Vec<f64>,
+    eps_o_deg: Vec<f64>,
+    q: Vec<Vec<[f64; 6]>>,
+    sigma: Vec<Vec<f64>>,
+}
+
+fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
+    let m = task.system.len();
+    let stride = n.div_ceil(POINTS_PER_CURVE).max(1);
+    let mut series = Series {
+        label: format!("{mode}, N = {n}"),
+        t: Vec::new(),
+        eps_p_mm: Vec::new(),
+        eps_o_deg: Vec::new(),
+        q: vec![Vec::new(); m],
+        sigma: vec![Vec::new(); m],
+    };
+    // Each bin of `stride` instants keeps its largest errors and its last state.
+    let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
+    let visitor = |step: &StepView<'_>| {
+        bin_p = bin_p.max(step.metrics.eps_p * 1e3);
+        bin_o = bin_o.max(step.metrics.eps_o.to_degrees());
+        if step.step.is_multiple_of(stride) || step.step == n {
+            series.t.push(step.t);
+            series.eps_p_mm.push(bin_p.max(FLOOR));
+            series.eps_o_deg.push(bin_o.max(FLOOR));
+            for i in 0..m {
+                series.q[i].push(step.q[i]);
+                series.sigma[i].push(step.sigma_min[i]);
+            }
+            bin_p = 0.0;
+            bin_o = 0.0;
+        }
+    };
+    let (result, _, _) = plan_checked(task, &task.settings(n, mode), visitor);
+    result.map_err(|e| anyhow::anyhow!("task {}, {mode}, N = {n}: {e}", task.name))?;
+    Ok(series)
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(200, 30, 30),
+    RGBColor(30, 60, 200),
+    RGBColor(0, 140, 60),
+    RGBColor(230, 130, 0),
+    RGBColor(150, 40, 170),
+    RGBColor(0, 150, 170),
+    RGBColor(120, 80, 20),
+    RGBColor(90, 90, 90),
+];
+
+type Curve<'a> = (&'a str, Vec<(f64, f64)>);
+
+/// One figure: curves against time, a log or linear y axis, labelled axes, a legend, and
+/// optional horizontal lines (`(label, y, colour index)`, dashed) such as joint limits.
+fn figure(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    log_y: bool,
+    curves: &[Curve<'_>],
+    lines: &[(String, f64, usize)],
+) -> anyhow::Result<()> {
+    let t_max = curves
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|&(t, _)| t))
+        .fold(0.0f64, f64::max)
+        .max(1e-9);
+    let ys = curves
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|&(_, y)| y))
+        .chain(lines.iter().map(|l| l.1))
+        .filter(|y| y.is_finite());
+    let (y_min, y_max) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+        (lo.min(y), hi.max(y))
+    });
+    let (y_min, y_max) = if y_min <= y_max {
+        (y_min, y_max)
+    } else {
+        (0.0, 1.0)
+    };
+    // Errors grow with time: their legend goes where the curves are not.
+    let legend = if log_y {
+        SeriesLabelPosition::LowerRight
+    } else {
+        SeriesLabelPosition::UpperRight
+    };
+    let decimals = if y_max - y_min > 10.0 { 0 } else { 3 };
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut builder = ChartBuilder::on(&root);
+        builder
+            .caption(title, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(84);
+        macro_rules! finish {
+            ($chart:expr, $format:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc("time (s)")
+                    .y_desc(y_label)
+                    .y_label_formatter(&$format)
+                    .draw()?;
+                for (k, (label, points)) in curves.iter().enumerate() {
+                    let colour = COLOURS[k % COLOURS.len()];
+                    chart
+                        .draw_series(LineSeries::new(
+                            points.iter().copied(),
+                            colour.stroke_width(2),
+                        ))?
+                        .label(*label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+                }
+                let mut labelled = Vec::new();
+                for (label, y, k) in lines {
+                    let colour = COLOURS[k % COLOURS.len()].mix(0.6);
+                    let series = chart.draw_series(DashedLineSeries::new(
+                        [(0.0, *y), (t_max, *y)],
+                        6,
+                        4,
+                        colour.stroke_width(1),
+                    ))?;
+                    // One legend entry per label (a joint's lower and upper limit share one).
+                    if !labelled.contains(label) {
+                        labelled.push(label.clone());
+                        series.label(label.as_str()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour)
+                        });
+                    }
+                }
+                chart
+                    .configure_series_labels()
+                    .position(legend)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()?;
+            }};
+        }
+        if log_y {
+            let low = 10f64.powf(y_min.max(FLOOR).log10().floor());
+            let high = 10f64.powf(y_max.max(FLOOR).log10().ceil() + 0.01);
+            finish!(
+                builder.build_cartesian_2d(0.0..t_max, (low..high).log_scale())?,
+                |y: &f64| format!("{y:.0e}")
+            );
+        } else {
+            let pad = 0.05 * (y_max - y_min).max(1e-9);
+            finish!(
+                builder.build_cartesian_2d(0.0..t_max, (y_min - pad)..(y_max + pad))?,
+                |y: &f64| format!("{y:.decimals$}")
+            );
+        }
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
+}
+
+/// Runs `coop report`.
+pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
+    let task = load_task(&args.task)?;
+    let steps = args.steps.clone().unwrap_or_else(|| task.steps.clone());
+    if let Some(&bad) = steps
+        .iter()
+        .find(|&&n| !(1..=coop::planner::MAX_STEPS).contains(&n))
+    {
+        bail!("--steps: {}", coop::task::steps_message(bad as i128));
+    }
+    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    let m = task.system.len();
+    let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
+    names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
+    let existing: Vec<&String> = names.iter().filter(|n| args.out.join(n).exists()).collect();
+    if !args.force && !existing.is_empty() {
+        bail!(
+            "--out {}: figures are already there ({}); pass --force to replace them",
+            args.out.display(),
+            existing
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("--out {}: cannot create the directory", args.out.display()))?;
+    let mut runs = Vec::new();
+    for &mode in &modes {
+        for &n in &steps {
+            runs.push(record(&task, n, mode)?);
+        }
+    }
+    let curves = |values: fn(&Series) -> &Vec<f64>| -> Vec<Curve<'_>> {
+        runs.iter()
+            .map(|s| {
+                let points = s.t.iter().copied().zip(values(s).iter().copied()).collect();
+                (s.label.as_str(), points)
+            })
+            .collect()
+    };
+    let out = |name: &str| args.out.join(name);
+    figure(
+        &out(FIGURES[0]),
+        &format!("{}: relative positioning error eps_p (Fig. 7)", task.name),
+        "eps_p (mm)",
+        true,
+        &curves(|s| &s.eps_p_mm),
+        &[],
+    )?;
+    figure(
+        &out(FIGURES[1]),
+        &format!("{}: relative orientation error eps_o", task.name),
+        "eps_o (deg)",
+        true,
+        &curves(|s| &s.eps_o_deg),
+        &[],
+    )?;
+    // The joints and sigma_min of the last run (the last mode, the largest N given last).
+    let Some(last) = runs.last() else {
+        bail!("nothing to plot: no steps or no modes");
+    };
+    let sigma_curves: Vec<Curve<'_>> = task
+        .arms
+        .iter()
+        .zip(&last.sigma)
+        .map(|(arm, sigma)| {
+            (
+                arm.name.as_str(),
+                last.t.iter().copied().zip(sigma.iter().copied()).collect(),
+            )
+        })
+        .collect();
+    figure(
+        &out(FIGURES[2]),
+        &format!(
+            "{}: smallest singular value of each arm ({})",
+            task.name, last.label
+        ),
+        "sigma_min (m)",
+        false,
+        &sigma_curves,
+        &[],
+    )?;
+    let joint_names: Vec<String> = (1..=6).map(|j| format!("q{j}")).collect();
+    for (i, arm) in task.system.arms().iter().enumerate() {
+        let curves: Vec<Curve<'_>> = joint_names
+            .iter()
+            .enumerate()
+            .map(|(j, name)| {
+                let points = last
+                    .t
+                    .iter()
+                    .zip(&last.q[i])
+                    .map(|(&t, q)| (t, q[j].to_degrees()))
+                    .collect();
+                (name.as_str(), points)
+            })
+            .collect();
+        // Each joint's finite limits, dashed in the joint's colour.
+        let lines: Vec<(String, f64, usize)> = arm
+            .model
+            .joints()
+            .iter()
+            .enumerate()
+            .flat_map(|(j, joint)| {
+                [joint.limits.lower, joint.limits.upper]
+                    .into_iter()
+                    .filter(|x| x.is_finite())
+                    .map(move |x| (format!("q{} limit", j + 1), x.to_degrees(), j))
+            })
+            .collect();
+        figure(
+            &out(&format!("joints-arm{}.svg", i + 1)),
+            &format!(
+                "{}: joints of arm {} ({}) with their limits",
+                task.name, arm.name, last.label
+            ),
+            "joint angle (deg)",
+            false,
+            &curves,
+            &lines,
+        )?;
+    }
+    crate::plan_cmd::print(&format!(
+        "wrote {} figures to {}: {}\n",
+        names.len(),
+        args.out.display(),
+        names.join(", ")
+    ))
+}
