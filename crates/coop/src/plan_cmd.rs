@@ -57,9 +57,12 @@ pub struct PlanArgs {
     /// Print JSON: {"runs": [{"steps", "mode", "eps_p_max_m", ...}]}.
     #[arg(long)]
     json: bool,
-    /// With --out: replace result files that are already there (without it, coop refuses to
-    /// overwrite them).
-    #[arg(long, requires = "out")]
+    /// After the plans, draw the figures of `coop report` into this directory.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
+    /// With --out or --report: replace files that are already there (without it, coop refuses
+    /// to overwrite them).
+    #[arg(long)]
     force: bool,
     /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
     /// per core). Results are the same, bit for bit, and printed in the same order.
@@ -98,6 +101,9 @@ struct RunsJson {
 
 /// Runs `coop plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
+    if args.force && args.out.is_none() && args.report.is_none() {
+        bail!("--force: it applies to the files of --out or --report; give one of them");
+    }
     let mut task = load_task(&args.task)?;
     if let Some(profile) = args.profile {
         task.settings.time_scaling = profile;
@@ -206,6 +212,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
             .context("--threads: cannot start the thread pool")?
             .install(batch)?,
     };
+    if let Some(dir) = &args.report {
+        // Every N of the runs, in every mode of the runs, drawn from the same task.
+        let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
+        report_steps.sort_unstable();
+        report_steps.dedup();
+        let line = crate::report_cmd::write_report(&task, &report_steps, &modes, dir, args.force)?;
+        eprint!("{line}");
+    }
     if args.json {
         print(&format!(
             "{}\n",

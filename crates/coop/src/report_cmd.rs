@@ -216,6 +216,21 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
         bail!("--steps: {}", coop::task::steps_message(bad as i128));
     }
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    let text = write_report(&task, &steps, &modes, &args.out, args.force)?;
+    crate::plan_cmd::print(&text)
+}
+
+/// Plans `task` for every mode and N and writes the figures into `dir` (refusing to replace
+/// figures already there unless `force`); returns a line naming them. `coop plan --report`
+/// calls it with the plan's own task (after `--master`, `--profile`).
+pub fn write_report(
+    task: &Task,
+    steps: &[usize],
+    modes: &[Mode],
+    dir: &Path,
+    force: bool,
+) -> anyhow::Result<String> {
+    let args = ReportTarget { out: dir, force };
     let m = task.system.len();
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
     names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
@@ -231,12 +246,12 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
                 .join(", ")
         );
     }
-    std::fs::create_dir_all(&args.out)
+    std::fs::create_dir_all(args.out)
         .with_context(|| format!("--out {}: cannot create the directory", args.out.display()))?;
     let mut runs = Vec::new();
-    for &mode in &modes {
-        for &n in &steps {
-            runs.push(record(&task, n, mode)?);
+    for &mode in modes {
+        for &n in steps {
+            runs.push(record(task, n, mode)?);
         }
     }
     let curves = |values: fn(&Series) -> &Vec<f64>| -> Vec<Curve<'_>> {
@@ -330,10 +345,16 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
             &lines,
         )?;
     }
-    crate::plan_cmd::print(&format!(
+    Ok(format!(
         "wrote {} figures to {}: {}\n",
         names.len(),
         args.out.display(),
         names.join(", ")
     ))
+}
+
+/// Where `write_report` writes.
+struct ReportTarget<'a> {
+    out: &'a Path,
+    force: bool,
 }

@@ -118,3 +118,23 @@ fn a_four_arm_task_gets_a_joint_figure_per_arm() {
     let sigma = std::fs::read_to_string(dir.join("sigma-min.svg")).unwrap();
     assert_eq!(curves(&sigma), 4);
 }
+
+#[test]
+fn plan_report_draws_the_figures_of_its_own_runs() {
+    let dir = scratch("plan-report");
+    let out = stdout(&coop(&[
+        "plan",
+        "tasks/two-arms-bar.toml",
+        "--steps",
+        "40,80",
+        "--mode",
+        "closed-loop",
+        "--report",
+        dir.to_str().unwrap(),
+    ]));
+    assert!(out.contains("closed-loop"), "{out}");
+    let fig7 = std::fs::read_to_string(dir.join("fig7-eps-p.svg")).unwrap();
+    assert_eq!(curves(&fig7), 2);
+    assert!(texts(&fig7).iter().any(|t| t == "closed-loop, N = 80"));
+    assert!(dir.join("joints-arm2.svg").exists());
+}
