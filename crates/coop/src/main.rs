@@ -42,8 +42,9 @@ enum Command {
     /// Search the slaves' base placements on a grid for the feasible layout that keeps the
     /// arms best conditioned (the largest smallest sigma_min along the path).
     Layout(layout_cmd::LayoutArgs),
-    /// Plot a task's plans as SVG files: eps_p against time for every run (the paper's Fig. 7),
-    /// eps_o, each arm's joints with their limits and each arm's sigma_min.
+    /// Plot a task's plans as SVG files: the arms and the object at 13 instants (the paper's
+    /// Fig. 6), eps_p against time for every run (Fig. 7), eps_o, each arm's joints with their
+    /// limits and each arm's sigma_min.
     Report(report_cmd::ReportArgs),
     /// Print a robot model as a table (joints, DH parameters or URDF origins, limits).
     Robot {

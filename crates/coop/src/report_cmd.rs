@@ -1,13 +1,17 @@
 //! `coop report`: plots of a task's plans as SVG files (issue "Pictures", first part): the
-//! paper's Fig. 7 (eps_p against time, one curve per run), the relative-orientation error, each
-//! arm's joint angles with their limits, and each arm's smallest singular value.
+//! paper's Fig. 6 (the arms and the object at 13 instants) and Fig. 7 (eps_p against time, one
+//! curve per run), the relative-orientation error, each arm's joint angles with their limits,
+//! and each arm's smallest singular value.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, bail};
 use clap::Args;
+use coop::kinematics::ArmWorkspace;
 use coop::planner::{Mode, StepView};
+use coop::se3::Isometry3;
 use coop::task::{Task, load_task};
+use nalgebra::Point3;
 use plotters::prelude::*;
 
 use crate::plan_cmd::plan_checked;
@@ -32,7 +36,15 @@ pub struct ReportArgs {
 }
 
 /// The figures `coop report` writes, besides one `joints-arm<i>.svg` per arm.
-pub const FIGURES: [&str; 3] = ["fig7-eps-p.svg", "eps-o.svg", "sigma-min.svg"];
+pub const FIGURES: [&str; 4] = [
+    "fig7-eps-p.svg",
+    "eps-o.svg",
+    "sigma-min.svg",
+    "fig6-snapshots.svg",
+];
+
+/// Snapshots in `fig6-snapshots.svg`: t = 0, t_f / 12, ..., t_f, as the paper's Fig. 6.
+pub const SNAPSHOTS: usize = 13;
 
 /// The most points drawn per curve: longer runs are thinned to it, keeping each bin's largest
 /// error so that no peak is lost.
@@ -49,6 +61,8 @@ struct Series {
     eps_o_deg: Vec<f64>,
     q: Vec<Vec<[f64; 6]>>,
     sigma: Vec<Vec<f64>>,
+    /// At each snapshot instant: its time, each arm's configuration, the desired master grasp.
+    snapshots: Vec<(f64, Vec<[f64; 6]>, Isometry3<f64>)>,
 }
 
 fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
@@ -61,10 +75,23 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
         eps_o_deg: Vec::new(),
         q: vec![Vec::new(); m],
         sigma: vec![Vec::new(); m],
+        snapshots: Vec::new(),
     };
+    let snapshot_steps: Vec<usize> = (0..SNAPSHOTS)
+        .map(|i| (i * n + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
+        .collect();
     // Each bin of `stride` instants keeps its largest errors and its last state.
     let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
     let visitor = |step: &StepView<'_>| {
+        if snapshot_steps.contains(&step.step)
+            && series.snapshots.last().is_none_or(|s| s.0 < step.t)
+        {
+            series.snapshots.push((
+                step.t,
+                step.q.to_vec(),
+                *step.desired_world_from_master_grasp,
+            ));
+        }
         bin_p = bin_p.max(step.metrics.eps_p * 1e3);
         bin_o = bin_o.max(step.metrics.eps_o.to_degrees());
         if step.step.is_multiple_of(stride) || step.step == n {
@@ -205,6 +232,152 @@ fn figure(
     draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
 }
 
+/// The paper's Fig. 6: the arms (links as thick lines from joint origin to joint origin, the
+/// base and the tool marked) and the object (the box of the task's `[object] size`, or the
+/// polygon of the grasp points without one) at each snapshot instant, overlaid in one oblique
+/// view, the early instants light and the late ones dark, each labelled with its time.
+fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result<()> {
+    let system = &task.system;
+    let mut workspaces: Vec<ArmWorkspace> = system
+        .arms()
+        .iter()
+        .map(|a| ArmWorkspace::new(&a.model))
+        .collect();
+    // The object in the master grasp frame (its pose rides on the desired master grasp).
+    let start = series
+        .snapshots
+        .first()
+        .map(|s| s.2)
+        .unwrap_or_else(Isometry3::identity);
+    let object = task
+        .object
+        .as_ref()
+        .and_then(|o| o.world_from_object.zip(o.size))
+        .map(|(world_from_object, size)| (start.inverse() * world_from_object, size));
+    let mut shots = Vec::new();
+    for (t, q, grasp) in &series.snapshots {
+        let mut arms = Vec::new();
+        for (i, arm) in system.arms().iter().enumerate() {
+            let ws = &mut workspaces[i];
+            let tool = arm.model.forward_kinematics(ws, &q[i])?;
+            let mut points = vec![arm.world_from_base.translation.vector];
+            points.extend(
+                ws.joint_origins()
+                    .map(|p| arm.world_from_base * Point3::from(p))
+                    .map(|p| p.coords),
+            );
+            points.push((arm.world_from_base * tool).translation.vector);
+            arms.push(points);
+        }
+        let outline: Vec<coop::se3::Vector3<f64>> = match &object {
+            Some((grasp_from_object, size)) => {
+                let pose = grasp * grasp_from_object;
+                let (a, b, c) = (size[0] / 2.0, size[1] / 2.0, size[2] / 2.0);
+                // The box's top face, then its bottom face, as closed loops.
+                [c, -c]
+                    .iter()
+                    .flat_map(|&z| {
+                        [(-a, -b), (a, -b), (a, b), (-a, b), (-a, -b)]
+                            .map(|(x, y)| (pose * Point3::new(x, y, z)).coords)
+                    })
+                    .collect()
+            }
+            None => {
+                let mut corners: Vec<_> = arms.iter().map(|p| p[p.len() - 1]).collect();
+                corners.push(corners[0]);
+                corners
+            }
+        };
+        shots.push((*t, arms, outline));
+    }
+    let all = shots
+        .iter()
+        .flat_map(|(_, arms, outline)| arms.iter().flatten().chain(outline.iter()));
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in all {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    // Equal scales on the three axes: a cube around the scene.
+    let half = (0..3).map(|k| hi[k] - lo[k]).fold(0.1f64, f64::max) / 2.0 * 1.05;
+    let centre: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
+    let range = |k: usize| (centre[k] - half)..(centre[k] + half);
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "{}: the arms and the object at {} instants, t = 0 to {} s (Fig. 6)",
+                    task.name,
+                    shots.len(),
+                    series.t.last().copied().unwrap_or(0.0)
+                ),
+                ("sans-serif", 20),
+            )
+            .margin(10)
+            .build_cartesian_3d(range(0), range(2), range(1))?;
+        chart.with_projection(|mut p| {
+            p.yaw = 0.7;
+            p.pitch = 0.45;
+            p.scale = 0.85;
+            p.into_matrix()
+        });
+        chart
+            .configure_axes()
+            .x_labels(5)
+            .y_labels(5)
+            .z_labels(5)
+            .draw()?;
+        let last = shots.len().saturating_sub(1).max(1) as f64;
+        for (k, (t, arms, outline)) in shots.iter().enumerate() {
+            // Light grey-blue at t = 0 to dark blue at t_f.
+            let shade = 1.0 - k as f64 / last;
+            let colour = RGBColor(
+                (30.0 + 170.0 * shade) as u8,
+                (60.0 + 150.0 * shade) as u8,
+                (140.0 + 100.0 * shade) as u8,
+            );
+            // plotters' vertical axis is its second one; the world's is z.
+            let to3 = |p: &coop::se3::Vector3<f64>| (p.x, p.z, p.y);
+            for points in arms {
+                chart.draw_series(LineSeries::new(
+                    points.iter().map(to3),
+                    colour.stroke_width(3),
+                ))?;
+                chart.draw_series(std::iter::once(Circle::new(
+                    to3(&points[0]),
+                    4,
+                    colour.filled(),
+                )))?;
+                chart.draw_series(std::iter::once(Circle::new(
+                    to3(&points[points.len() - 1]),
+                    3,
+                    RED.mix(0.5 + 0.5 * (1.0 - shade)).filled(),
+                )))?;
+            }
+            chart.draw_series(LineSeries::new(
+                outline.iter().map(to3),
+                BLACK.mix(0.3 + 0.6 * (1.0 - shade)).stroke_width(1),
+            ))?;
+            // The time beside the object's far corner, which moves apart from instant to instant.
+            let label = outline[2] + coop::se3::Vector3::new(0.0, 0.0, 0.03);
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{t:.2} s"),
+                to3(&label),
+                ("sans-serif", 12)
+                    .into_font()
+                    .color(&BLACK.mix(0.4 + 0.6 * (1.0 - shade))),
+            )))?;
+        }
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
+}
+
 /// Runs `coop report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let task = load_task(&args.task)?;
@@ -305,6 +478,7 @@ pub fn write_report(
         &sigma_curves,
         &[],
     )?;
+    snapshots_figure(&out(FIGURES[3]), task, last)?;
     let joint_names: Vec<String> = (1..=6).map(|j| format!("q{j}")).collect();
     for (i, arm) in task.system.arms().iter().enumerate() {
         let curves: Vec<Curve<'_>> = joint_names

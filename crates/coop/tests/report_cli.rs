@@ -90,6 +90,23 @@ fn the_paper_report_has_one_curve_per_run_labelled_axes_and_the_joint_limits() {
             );
         }
     }
+    // Fig. 6: 13 snapshots, t = 0, 0.25, ..., 3 s (t_f = 3 s), each labelled with its time, and
+    // per snapshot one thick line per arm (3) and the plate's outline.
+    let fig6 = read("fig6-snapshots.svg");
+    let labels: Vec<String> = texts(&fig6)
+        .into_iter()
+        .filter(|t| t.ends_with(" s"))
+        .collect();
+    let expected: Vec<String> = (0..13)
+        .map(|k| format!("{:.2} s", k as f64 * 0.25))
+        .collect();
+    assert_eq!(labels, expected);
+    let arms = fig6
+        .split("<polyline")
+        .skip(1)
+        .filter(|e| e[..e.find('>').unwrap()].contains("stroke-width=\"3\""))
+        .count();
+    assert_eq!(arms, 13 * 3);
     // The same inputs give the same bytes; a second run refuses to overwrite without --force.
     let first = read("fig7-eps-p.svg");
     let stderr = failure(&coop(&args));
