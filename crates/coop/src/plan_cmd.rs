@@ -18,6 +18,7 @@ use coop::planner::{
     TimeScaling, Violation, plan,
 };
 use coop::task::{Task, load_task};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 
 use crate::output::matrix_rows;
@@ -60,6 +61,9 @@ pub struct PlanArgs {
     /// After the plans, draw the figures of `coop report` into this directory.
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
+    /// No progress bar (there is one on a terminal for batches of a million instants or more).
+    #[arg(long)]
+    quiet: bool,
     /// With --out or --report: replace files that are already there (without it, coop refuses
     /// to overwrite them).
     #[arg(long)]
@@ -203,7 +207,9 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         }
         write_task_json(dir, &task, &used, &modes)?;
     }
-    let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest);
+    let instants: u64 = list.iter().map(|&(n, _)| n as u64 + 1).sum();
+    let bar = progress_bar(instants, args.quiet);
+    let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest, &bar);
     let runs = match args.threads {
         None => batch()?,
         Some(k) => rayon::ThreadPoolBuilder::new()
@@ -212,6 +218,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
             .context("--threads: cannot start the thread pool")?
             .install(batch)?,
     };
+    bar.finish_and_clear();
     if let Some(dir) = &args.report {
         // Every N of the runs, in every mode of the runs, drawn from the same task.
         let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
@@ -296,7 +303,7 @@ pub fn run_paper_example() -> anyhow::Result<()> {
         .iter()
         .flat_map(|&mode| task.steps.iter().map(move |&n| (n, mode)))
         .collect();
-    let runs = run_batch(&task, &list, None, false)?;
+    let runs = run_batch(&task, &list, None, false, &ProgressBar::hidden())?;
     for runs in runs.chunks(task.steps.len().max(1)) {
         text += &format!("\n{}", runs_table(&task, runs));
     }
@@ -342,10 +349,11 @@ fn run_batch(
     list: &[(usize, Mode)],
     out: Option<&Path>,
     fastest: bool,
+    bar: &ProgressBar,
 ) -> anyhow::Result<Vec<RunJson>> {
     use rayon::prelude::*;
     list.par_iter()
-        .map(|&(n, mode)| run_one(task, n, mode, out, fastest))
+        .map(|&(n, mode)| run_one(task, n, mode, out, fastest, bar))
         .collect::<Vec<_>>()
         .into_iter()
         .collect()
@@ -378,13 +386,52 @@ fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow::Er
     )
 }
 
+/// Counts instants into a progress bar, a batch at a time (the bar is shared by the threads).
+struct Progress<'a> {
+    bar: &'a ProgressBar,
+    pending: u64,
+}
+
+impl StepVisitor for Progress<'_> {
+    fn visit(&mut self, _: &StepView<'_>) {
+        self.pending += 1;
+        if self.pending == 4096 {
+            self.bar.inc(self.pending);
+            self.pending = 0;
+        }
+    }
+}
+
+impl Drop for Progress<'_> {
+    fn drop(&mut self) {
+        self.bar.inc(self.pending);
+    }
+}
+
+/// A progress bar over `instants` on standard error, for long batches on a terminal; hidden
+/// with `quiet`, when standard error is not a terminal, or for batches under a million instants.
+fn progress_bar(instants: u64, quiet: bool) -> ProgressBar {
+    use std::io::IsTerminal as _;
+    if quiet || instants < 1_000_000 || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(instants), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {human_pos}/{human_len} instants, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 fn run_one(
     task: &Task,
     n: usize,
     mode: Mode,
     out: Option<&Path>,
     fastest: bool,
+    bar: &ProgressBar,
 ) -> anyhow::Result<RunJson> {
+    let progress = Progress { bar, pending: 0 };
     let mut settings = task.settings(n, mode);
     let start = Instant::now();
     if fastest {
@@ -403,7 +450,7 @@ fn run_one(
     let (result, check) = match out {
         Some(dir) => {
             let writer = CsvWriter::create(dir, task, n, mode)?;
-            let (result, writer, check) = plan_checked(task, &settings, writer);
+            let (result, (writer, _), check) = plan_checked(task, &settings, (writer, progress));
             if result.is_ok() {
                 writer.commit()?;
             } else {
@@ -412,7 +459,7 @@ fn run_one(
             (result, check)
         }
         None => {
-            let (result, (), check) = plan_checked(task, &settings, ());
+            let (result, _, check) = plan_checked(task, &settings, progress);
             (result, check)
         }
     };
