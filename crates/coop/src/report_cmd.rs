@@ -403,15 +403,14 @@ pub fn write_report(
     dir: &Path,
     force: bool,
 ) -> anyhow::Result<String> {
-    let args = ReportTarget { out: dir, force };
     let m = task.system.len();
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
     names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
-    let existing: Vec<&String> = names.iter().filter(|n| args.out.join(n).exists()).collect();
-    if !args.force && !existing.is_empty() {
+    let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
+    if !force && !existing.is_empty() {
         bail!(
-            "--out {}: figures are already there ({}); pass --force to replace them",
-            args.out.display(),
+            "{}: figures are already there ({}); pass --force to replace them",
+            dir.display(),
             existing
                 .iter()
                 .map(|s| s.as_str())
@@ -419,8 +418,8 @@ pub fn write_report(
                 .join(", ")
         );
     }
-    std::fs::create_dir_all(args.out)
-        .with_context(|| format!("--out {}: cannot create the directory", args.out.display()))?;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
     let mut runs = Vec::new();
     for &mode in modes {
         for &n in steps {
@@ -435,7 +434,7 @@ pub fn write_report(
             })
             .collect()
     };
-    let out = |name: &str| args.out.join(name);
+    let out = |name: &str| dir.join(name);
     figure(
         &out(FIGURES[0]),
         &format!("{}: relative positioning error eps_p (Fig. 7)", task.name),
@@ -522,13 +521,7 @@ pub fn write_report(
     Ok(format!(
         "wrote {} figures to {}: {}\n",
         names.len(),
-        args.out.display(),
+        dir.display(),
         names.join(", ")
     ))
-}
-
-/// Where `write_report` writes.
-struct ReportTarget<'a> {
-    out: &'a Path,
-    force: bool,
 }
