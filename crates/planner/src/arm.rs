@@ -4,7 +4,7 @@
 use coop_kinematics::{ArmModel, ArmWorkspace, StepError, solve6};
 use coop_se3::{Isometry3, Matrix6, Twist, log_se3};
 
-use crate::conditioning::{SigmaMonitor, exact};
+use crate::conditioning::{ConditioningCounts, SigmaMonitor, exact};
 
 /// One 6-joint arm along a plan: its configuration, the forward kinematics and Jacobian there,
 /// and the running estimate of its smallest singular value.
@@ -81,6 +81,11 @@ impl<'m> ArmStepper<'m> {
     /// `2 threshold` or with `tolerance = 0` (see `PlannerSettings::sigma_tolerance`).
     pub fn sigma_min(&mut self, tolerance: f64, threshold: f64) -> f64 {
         self.monitor.update(&self.jacobian, tolerance, threshold)
+    }
+
+    /// How the `sigma_min` values so far were obtained (see [`ConditioningCounts`]).
+    pub fn conditioning_counts(&self) -> ConditioningCounts {
+        self.monitor.counts()
     }
 
     /// The body twist from the current tool pose to `base_from_target`,

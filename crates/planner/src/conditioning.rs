@@ -26,11 +26,14 @@
 //! within about `6 eps |J|^2` of `J^T J - s^2 I`; that is far below the margin
 //! `(1 - (1 - tolerance)^2) sigma_min^2` wherever the bound is used (`sigma_min >= 2 min_sigma`).
 //!
-//! A step costs two 6 x 6 products with a vector (about 80 flops); a certificate adds `J^T J`, a
-//! 6 x 6 Cholesky and two triangular solves (about 300 flops). On the paper example (3 arms,
-//! default tolerance 0.02) certificates fall on 26 % of the arm-steps at N = 400, 12 % at
-//! N = 1000 and 0.4 % at N = 10^5 (313, 354, 380 in all: about one per 0.1 % of the path), and
-//! the SVD runs only at the start; an SVD every few steps made the time per step depend on N.
+//! A step costs a 6 x 6 difference norm and a matrix-vector product (about 110 flops); a
+//! certificate adds `J^T J`, a 6 x 6 Cholesky and two triangular solves (about 300 flops).
+//! On the paper example (3 arms,
+//! default tolerance 0.02) certificates fall on 27 % of the arm-steps at N = 400, 12 % at
+//! N = 1000 and 0.13 % at N = 10^5 (319, 364, 399 in all: roughly one per arm per 1 % of the
+//! path), and the SVD runs only at the start (`RunSummary::conditioning`; the test
+//! `the_conditioning_check_certifies_rarely...` in `tests/paper_example.rs` prints them); an
+//! SVD every few steps made the time per step depend on N.
 
 use coop_se3::{Matrix6, Vector6};
 
@@ -42,6 +45,26 @@ pub(crate) struct SigmaMonitor {
     /// The Jacobian of the last certificate (or exact SVD) and the lower bound proved there.
     j_ref: Matrix6<f64>,
     lower_ref: f64,
+    /// What the reported values cost so far.
+    counts: ConditioningCounts,
+}
+
+/// How a run's per-step `sigma_min` values were obtained, summed over the arms: the
+/// certificates proved and the exact SVDs taken (the starting one included). The other steps
+/// carried a bound forward by Weyl's inequality.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ConditioningCounts {
+    /// Cholesky certificates.
+    pub certificates: usize,
+    /// Exact SVDs.
+    pub svds: usize,
+}
+
+impl std::ops::AddAssign for ConditioningCounts {
+    fn add_assign(&mut self, other: Self) {
+        self.certificates += other.certificates;
+        self.svds += other.svds;
+    }
 }
 
 impl SigmaMonitor {
@@ -53,6 +76,10 @@ impl SigmaMonitor {
                 v,
                 j_ref: *j,
                 lower_ref: sigma,
+                counts: ConditioningCounts {
+                    certificates: 0,
+                    svds: 1,
+                },
             },
             sigma,
         )
@@ -87,6 +114,7 @@ impl SigmaMonitor {
                     }
                     self.j_ref = *j;
                     self.lower_ref = lower;
+                    self.counts.certificates += 1;
                     return lower;
                 }
             }
@@ -95,7 +123,13 @@ impl SigmaMonitor {
         self.v = v;
         self.j_ref = *j;
         self.lower_ref = sigma;
+        self.counts.svds += 1;
         sigma
+    }
+
+    /// The certificates and SVDs so far.
+    pub(crate) fn counts(&self) -> ConditioningCounts {
+        self.counts
     }
 }
 

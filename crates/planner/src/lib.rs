@@ -70,6 +70,7 @@ use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
 use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
 
 pub use arm::ArmStepper;
+pub use conditioning::ConditioningCounts;
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
 /// How each step's differentials are formed (see the crate docs).
@@ -440,6 +441,9 @@ pub struct RunSummary {
     pub final_world_from_master_grasp: Isometry3<f64>,
     /// Every arm's initial configuration (Step 0).
     pub initial_q: Vec<[f64; 6]>,
+    /// How the per-step `sigma_min` values were obtained, over all arms (the summary's exact
+    /// SVDs above not counted).
+    pub conditioning: ConditioningCounts,
 }
 
 /// One stored instant of a [`Plan`].
@@ -763,6 +767,8 @@ pub fn plan(
     let mut summary = MetricsSummary::default();
     let table = MetricsTable::with_pairs(system, settings.metric_pairs);
     let mut max_iterations = 0;
+    // Counts of steppers replaced by a re-initialisation.
+    let mut conditioning = ConditioningCounts::default();
     // Periodic re-initialisation: the open-loop modes only (the others track the desired pose).
     let reinit_every = settings
         .reinit_every
@@ -911,6 +917,7 @@ pub fn plan(
                 let q_new =
                     reinitialised(&arm.model, closed_forms[i].as_ref(), &target, stepper.q())
                         .map_err(fail)?;
+                conditioning += stepper.conditioning_counts();
                 *stepper = ArmStepper::new(&arm.model, q_new)
                     .map_err(|e| fail(e.to_string()))?
                     .0;
@@ -956,7 +963,11 @@ pub fn plan(
         );
     }
     let master = system.master();
+    for stepper in &arms {
+        conditioning += stepper.conditioning_counts();
+    }
     Ok(RunSummary {
+        conditioning,
         metrics: summary,
         sigma_min: summary_sigma,
         max_iterations,

@@ -208,6 +208,27 @@ fn speeds_scale_as_one_over_t_f_and_the_fastest_t_f_meets_the_limit() {
 }
 
 #[test]
+fn the_conditioning_check_certifies_rarely_and_takes_the_svd_only_at_the_start() {
+    // docs/performance.md and conditioning.rs quote these counts:
+    // cargo test -p coop-planner --test paper_example -- --nocapture conditioning
+    let mut fractions = Vec::new();
+    for n in [400, 1000, 100_000] {
+        let c = run(Mode::OpenLoop, n).conditioning;
+        let fraction = c.certificates as f64 / (3 * n) as f64;
+        println!(
+            "N = {n}: {} certificates ({:.1} % of the arm-steps), {} SVDs",
+            c.certificates,
+            100.0 * fraction,
+            c.svds
+        );
+        assert_eq!(c.svds, 3, "one SVD per arm, at the start");
+        fractions.push(fraction);
+    }
+    assert!(fractions[0] > fractions[1] && fractions[1] > 50.0 * fractions[2]);
+    assert!(fractions[1] < 0.2, "{fractions:?}");
+}
+
+#[test]
 fn newton_mode_is_exact_to_1e_9() {
     let (_, motion) = paper_system();
     let target = motion.world_from_master_grasp(1.0);
