@@ -11,7 +11,7 @@
 
 use coop_grasp::CooperativeSystem;
 use coop_planner::{LimitCheck, Mode, plan};
-use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use coop_se3::{Isometry3, UnitQuaternion};
 
 use crate::task::Task;
 
@@ -280,7 +280,7 @@ pub fn ranking(evaluations: &[Evaluation]) -> Vec<usize> {
 
 /// `base = { xyz = [..], rpy_deg = [..] }` as a TOML inline table for `pose`.
 pub fn pose_table(pose: &Isometry3<f64>) -> toml::Table {
-    let t: Vector3<f64> = Translation3::from(pose.translation.vector).vector;
+    let t = pose.translation.vector;
     let (roll, pitch, yaw) = pose.rotation.euler_angles();
     // Rounded to a micrometre and a micro-degree: the grid's own values print as given.
     // (`+ 0.0` turns a rounded -0 into 0.)
