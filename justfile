@@ -35,3 +35,8 @@ fuzz TARGET SECONDS="600":
 # the figures of the paper example (docs/figures/*.svg, shown in the README), regenerated
 figures:
     cargo run --release -- report tasks/paper-rx90l.toml --out docs/figures --force
+
+# report.html of two tasks in headless Chromium: play, slider, canvas checks (installs chromium
+# and playwright-core when missing); SCREENSHOT_DIR=DIR keeps the screenshots
+browser-test:
+    .ci/browser-test

@@ -15,6 +15,7 @@ mod layout_cmd;
 mod output;
 mod plan_cmd;
 mod report_cmd;
+mod report_html;
 
 /// Cooperative multi-arm motion planning (coop).
 ///
@@ -44,7 +45,8 @@ enum Command {
     Layout(layout_cmd::LayoutArgs),
     /// Plot a task's plans as SVG files: the arms and the object at 13 instants (the paper's
     /// Fig. 6), eps_p against time for every run (Fig. 7), eps_o, each arm's joints with their
-    /// limits and each arm's sigma_min.
+    /// limits and each arm's sigma_min; and report.html, one page that opens offline with the
+    /// tables, the figures and a 3D animation of the plan.
     Report(report_cmd::ReportArgs),
     /// Print a robot model as a table (joints, DH parameters or URDF origins, limits).
     Robot {

@@ -58,7 +58,7 @@ pub struct PlanArgs {
     /// Print JSON: {"runs": [{"steps", "mode", "eps_p_max_m", ...}]}.
     #[arg(long)]
     json: bool,
-    /// After the plans, draw the figures of `coop report` into this directory.
+    /// After the plans, write the figures and report.html of `coop report` into this directory.
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
     /// No progress bar (there is one on a terminal for batches of a million instants or more).
@@ -641,6 +641,18 @@ fn remove_stale_temporaries(dir: &Path) {
             let _ = std::fs::remove_file(entry.path());
         }
     }
+}
+
+/// Writes `bytes` to `dir/name` under a temporary name first (see [`AtomicFile`]), so a killed
+/// run never leaves a half file under the final name.
+pub(crate) fn write_atomically(dir: &Path, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
+    let mut file = AtomicFile::create(dir, name)?;
+    if let Err(e) = file.writer.write_all(bytes) {
+        let temporary = file.temporary.display().to_string();
+        file.discard();
+        return Err(e).with_context(|| format!("cannot write {temporary}"));
+    }
+    file.commit()
 }
 
 /// A file written under a temporary name in its directory and renamed into place when complete.

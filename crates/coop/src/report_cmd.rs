@@ -1,15 +1,16 @@
 //! `coop report`: plots of a task's plans as SVG files (issue "Pictures", first part): the
 //! paper's Fig. 6 (the arms and the object at 13 instants) and Fig. 7 (eps_p against time, one
 //! curve per run), the relative-orientation error, each arm's joint angles with their limits,
-//! and each arm's smallest singular value.
+//! and each arm's smallest singular value; and `report.html`, which holds them all with the
+//! result tables and a 3D animation of the plan (crates/coop/src/report_html.rs).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, bail};
 use clap::Args;
 use coop::kinematics::ArmWorkspace;
-use coop::planner::{Mode, StepView};
-use coop::se3::Isometry3;
+use coop::planner::{Mode, RunSummary, StepView};
+use coop::se3::{Isometry3, Vector3};
 use coop::task::{Task, load_task};
 use nalgebra::Point3;
 use plotters::prelude::*;
@@ -21,7 +22,7 @@ use crate::plan_cmd::plan_checked;
 pub struct ReportArgs {
     /// Task file (TOML; format in docs/task-format.md).
     task: PathBuf,
-    /// Write the figures here (created if missing).
+    /// Write the figures and report.html here (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Numbers of steps N, comma-separated (default: the task's `steps`).
@@ -43,6 +44,13 @@ pub const FIGURES: [&str; 4] = [
     "fig6-snapshots.svg",
 ];
 
+/// The self-contained page `coop report` writes beside the figures.
+pub const REPORT_HTML: &str = "report.html";
+
+/// The most instants in report.html's animation: longer runs are sampled evenly (each frame is
+/// the plan's state at that instant, not an interpolation).
+pub const ANIMATION_FRAMES: usize = 301;
+
 /// Snapshots in `fig6-snapshots.svg`: t = 0, t_f / 12, ..., t_f, as the paper's Fig. 6.
 pub const SNAPSHOTS: usize = 13;
 
@@ -53,9 +61,20 @@ const POINTS_PER_CURVE: usize = 2000;
 /// Smallest error drawn on the log axes (exact zeros would have no place on them).
 const FLOOR: f64 = 1e-16;
 
+/// One instant of the animation.
+pub(crate) struct Frame {
+    pub t: f64,
+    pub eps_p_mm: f64,
+    pub eps_o_deg: f64,
+    pub q: Vec<[f64; 6]>,
+    pub desired_world_from_master_grasp: Isometry3<f64>,
+}
+
 /// What one run left for the figures.
-struct Series {
-    label: String,
+pub(crate) struct Series {
+    pub label: String,
+    pub mode: Mode,
+    pub n: usize,
     t: Vec<f64>,
     eps_p_mm: Vec<f64>,
     eps_o_deg: Vec<f64>,
@@ -63,6 +82,12 @@ struct Series {
     sigma: Vec<Vec<f64>>,
     /// At each snapshot instant: its time, each arm's configuration, the desired master grasp.
     snapshots: Vec<(f64, Vec<[f64; 6]>, Isometry3<f64>)>,
+    /// At most [`ANIMATION_FRAMES`] instants, evenly spread from t = 0 to t_f.
+    pub frames: Vec<Frame>,
+    /// The planner's summary (set once the run is over).
+    pub summary: Option<RunSummary>,
+    /// The first joint limit crossed, as `coop check` words it.
+    pub violation: Option<String>,
 }
 
 fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
@@ -70,16 +95,26 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
     let stride = n.div_ceil(POINTS_PER_CURVE).max(1);
     let mut series = Series {
         label: format!("{mode}, N = {n}"),
+        mode,
+        n,
         t: Vec::new(),
         eps_p_mm: Vec::new(),
         eps_o_deg: Vec::new(),
         q: vec![Vec::new(); m],
         sigma: vec![Vec::new(); m],
         snapshots: Vec::new(),
+        frames: Vec::new(),
+        summary: None,
+        violation: None,
     };
     let snapshot_steps: Vec<usize> = (0..SNAPSHOTS)
         .map(|i| (i * n + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
         .collect();
+    let frames = ANIMATION_FRAMES.min(n + 1);
+    let frame_steps: Vec<usize> = (0..frames)
+        .map(|i| (i * n + (frames - 1) / 2) / (frames - 1).max(1))
+        .collect();
+    let mut next_frame = 0;
     // Each bin of `stride` instants keeps its largest errors and its last state.
     let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
     let visitor = |step: &StepView<'_>| {
@@ -91,6 +126,16 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
                 step.q.to_vec(),
                 *step.desired_world_from_master_grasp,
             ));
+        }
+        if frame_steps.get(next_frame) == Some(&step.step) {
+            next_frame += 1;
+            series.frames.push(Frame {
+                t: step.t,
+                eps_p_mm: step.metrics.eps_p * 1e3,
+                eps_o_deg: step.metrics.eps_o.to_degrees(),
+                q: step.q.to_vec(),
+                desired_world_from_master_grasp: *step.desired_world_from_master_grasp,
+            });
         }
         bin_p = bin_p.max(step.metrics.eps_p * 1e3);
         bin_o = bin_o.max(step.metrics.eps_o.to_degrees());
@@ -106,8 +151,12 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
             bin_o = 0.0;
         }
     };
-    let (result, _, _) = plan_checked(task, &task.settings(n, mode), visitor);
-    result.map_err(|e| anyhow::anyhow!("task {}, {mode}, N = {n}: {e}", task.name))?;
+    let (result, _, limits) = plan_checked(task, &task.settings(n, mode), visitor);
+    series.summary =
+        Some(result.map_err(|e| anyhow::anyhow!("task {}, {mode}, N = {n}: {e}", task.name))?);
+    series.violation = limits
+        .first_violation()
+        .map(|v| crate::plan_cmd::describe_violation(task, v));
     Ok(series)
 }
 
@@ -232,44 +281,71 @@ fn figure(
     draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
 }
 
+/// One FK workspace per arm.
+pub(crate) fn workspaces(task: &Task) -> Vec<ArmWorkspace> {
+    task.system
+        .arms()
+        .iter()
+        .map(|a| ArmWorkspace::new(&a.model))
+        .collect()
+}
+
+/// The task's object box in the master grasp frame, with its size: the object rides on the
+/// desired master grasp (eq. 9-12 move the grasp frame; the object is rigid with it), so its
+/// pose at any instant is that grasp times this offset, fixed at t = 0.
+pub(crate) fn grasp_from_object(
+    task: &Task,
+    series: &Series,
+) -> Option<(Isometry3<f64>, [f64; 3])> {
+    let start = series
+        .frames
+        .first()
+        .map(|f| f.desired_world_from_master_grasp)
+        .unwrap_or_else(Isometry3::identity);
+    task.object
+        .as_ref()
+        .and_then(|o| o.world_from_object.zip(o.size))
+        .map(|(world_from_object, size)| (start.inverse() * world_from_object, size))
+}
+
+/// One arm as drawn: its base, every joint origin and its tool point in the world, and its
+/// world-frame tool pose.
+pub(crate) type ArmGeometry = (Vec<Vector3<f64>>, Isometry3<f64>);
+
+/// Each arm's [`ArmGeometry`] at `q`.
+pub(crate) fn arm_geometry(
+    task: &Task,
+    workspaces: &mut [ArmWorkspace],
+    q: &[[f64; 6]],
+) -> anyhow::Result<Vec<ArmGeometry>> {
+    let mut arms = Vec::with_capacity(q.len());
+    for ((arm, ws), q) in task.system.arms().iter().zip(workspaces).zip(q) {
+        let world_from_tool = arm.world_from_base * arm.model.forward_kinematics(ws, q)?;
+        let mut points = vec![arm.world_from_base.translation.vector];
+        points.extend(
+            ws.joint_origins()
+                .map(|p| (arm.world_from_base * Point3::from(p)).coords),
+        );
+        points.push(world_from_tool.translation.vector);
+        arms.push((points, world_from_tool));
+    }
+    Ok(arms)
+}
+
 /// The paper's Fig. 6: the arms (links as thick lines from joint origin to joint origin, the
 /// base and the tool marked) and the object (the box of the task's `[object] size`, or the
 /// polygon of the grasp points without one) at each snapshot instant, overlaid in one oblique
 /// view, the early instants light and the late ones dark, each labelled with its time.
 fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result<()> {
-    let system = &task.system;
-    let mut workspaces: Vec<ArmWorkspace> = system
-        .arms()
-        .iter()
-        .map(|a| ArmWorkspace::new(&a.model))
-        .collect();
-    // The object in the master grasp frame (its pose rides on the desired master grasp).
-    let start = series
-        .snapshots
-        .first()
-        .map(|s| s.2)
-        .unwrap_or_else(Isometry3::identity);
-    let object = task
-        .object
-        .as_ref()
-        .and_then(|o| o.world_from_object.zip(o.size))
-        .map(|(world_from_object, size)| (start.inverse() * world_from_object, size));
+    let mut workspaces = workspaces(task);
+    let object = grasp_from_object(task, series);
     let mut shots = Vec::new();
     for (t, q, grasp) in &series.snapshots {
-        let mut arms = Vec::new();
-        for (i, arm) in system.arms().iter().enumerate() {
-            let ws = &mut workspaces[i];
-            let tool = arm.model.forward_kinematics(ws, &q[i])?;
-            let mut points = vec![arm.world_from_base.translation.vector];
-            points.extend(
-                ws.joint_origins()
-                    .map(|p| arm.world_from_base * Point3::from(p))
-                    .map(|p| p.coords),
-            );
-            points.push((arm.world_from_base * tool).translation.vector);
-            arms.push(points);
-        }
-        let outline: Vec<coop::se3::Vector3<f64>> = match &object {
+        let arms: Vec<_> = arm_geometry(task, &mut workspaces, q)?
+            .into_iter()
+            .map(|(points, _)| points)
+            .collect();
+        let outline: Vec<Vector3<f64>> = match &object {
             Some((grasp_from_object, size)) => {
                 let pose = grasp * grasp_from_object;
                 let (a, b, c) = (size[0] / 2.0, size[1] / 2.0, size[2] / 2.0);
@@ -341,7 +417,7 @@ fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result
                 (140.0 + 100.0 * shade) as u8,
             );
             // plotters' vertical axis is its second one; the world's is z.
-            let to3 = |p: &coop::se3::Vector3<f64>| (p.x, p.z, p.y);
+            let to3 = |p: &Vector3<f64>| (p.x, p.z, p.y);
             for points in arms {
                 chart.draw_series(LineSeries::new(
                     points.iter().map(to3),
@@ -363,7 +439,7 @@ fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result
                 BLACK.mix(0.3 + 0.6 * (1.0 - shade)).stroke_width(1),
             ))?;
             // The time beside the object's far corner, which moves apart from instant to instant.
-            let label = outline[2] + coop::se3::Vector3::new(0.0, 0.0, 0.03);
+            let label = outline[2] + Vector3::new(0.0, 0.0, 0.03);
             chart.draw_series(std::iter::once(Text::new(
                 format!("{t:.2} s"),
                 to3(&label),
@@ -406,6 +482,7 @@ pub fn write_report(
     let m = task.system.len();
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
     names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
+    names.push(REPORT_HTML.to_owned());
     let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
     if !force && !existing.is_empty() {
         bail!(
@@ -518,8 +595,10 @@ pub fn write_report(
             &lines,
         )?;
     }
+    let svgs: Vec<&String> = names.iter().filter(|n| n.ends_with(".svg")).collect();
+    crate::report_html::write(task, &runs, dir, &svgs)?;
     Ok(format!(
-        "wrote {} figures to {}: {}\n",
+        "wrote {} files to {}: {}\n",
         names.len(),
         dir.display(),
         names.join(", ")

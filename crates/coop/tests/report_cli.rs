@@ -1,4 +1,5 @@
-//! `coop report` (issue "Pictures", first part): the SVG figures, read back as text.
+//! `coop report` (issue "Pictures"): the SVG figures and report.html, read back as text. The
+//! page in a browser: .ci/browser-test.
 
 #![allow(clippy::unwrap_used)] // tests fail loudly on purpose
 
@@ -107,13 +108,26 @@ fn the_paper_report_has_one_curve_per_run_labelled_axes_and_the_joint_limits() {
         .filter(|e| e[..e.find('>').unwrap()].contains("stroke-width=\"3\""))
         .count();
     assert_eq!(arms, 13 * 3);
+    // The animation of the last run (newton, N = 400) is sampled to 301 instants, 0 to t_f.
+    let scene = scene(&read("report.html"));
+    let t: Vec<f64> = scene["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["t"].as_f64().unwrap())
+        .collect();
+    assert_eq!(t.len(), 301);
+    assert_eq!((t[0], t[300]), (0.0, 3.0));
+    assert!(t.windows(2).all(|w| w[0] < w[1]));
     // The same inputs give the same bytes; a second run refuses to overwrite without --force.
     let first = read("fig7-eps-p.svg");
+    let html = read("report.html");
     let stderr = failure(&coop(&args));
     assert!(stderr.contains("pass --force"), "{stderr}");
     let forced: Vec<&str> = args.iter().copied().chain(["--force"]).collect();
     stdout(&coop(&forced));
     assert_eq!(read("fig7-eps-p.svg"), first);
+    assert!(read("report.html") == html, "report.html changed");
 }
 
 #[test]
@@ -154,4 +168,104 @@ fn plan_report_draws_the_figures_of_its_own_runs() {
     assert_eq!(curves(&fig7), 2);
     assert!(texts(&fig7).iter().any(|t| t == "closed-loop, N = 80"));
     assert!(dir.join("joints-arm2.svg").exists());
+}
+
+/// The JSON block of report.html that its 3D view animates.
+fn scene(html: &str) -> serde_json::Value {
+    let open = "<script type=\"application/json\" id=\"coop-data\">";
+    let start = html.find(open).unwrap() + open.len();
+    let end = start + html[start..].find("</script>").unwrap();
+    serde_json::from_str(&html[start..end]).unwrap()
+}
+
+#[test]
+fn report_html_is_offline_and_its_box_sits_in_the_grippers() {
+    let dir = scratch("html");
+    let out = stdout(&coop(&[
+        "report",
+        "tasks/four-arms-panel.toml",
+        "--steps",
+        "40",
+        "--mode",
+        "closed-loop,newton",
+        "--out",
+        dir.to_str().unwrap(),
+    ]));
+    assert!(out.contains("report.html"), "{out}");
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    // Nothing to fetch: every figure and script is a data: URL (base64 has no "://"), and the
+    // page forbids any other source.
+    assert!(!html.contains("://"), "a URL in the page");
+    assert!(html.contains("content=\"default-src 'none'; script-src 'unsafe-inline' data:;"));
+    assert_eq!(
+        html.matches("<img alt=").count(),
+        4 + 4,
+        "four figures, four joint figures"
+    );
+    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 8);
+    // The results table: one row per run.
+    for run in [
+        "<td>closed-loop</td><td>40</td>",
+        "<td>newton</td><td>40</td>",
+    ] {
+        assert!(html.contains(run), "{run}");
+    }
+
+    let scene = scene(&html);
+    let frames = scene["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 41, "N = 40: every instant");
+    assert_eq!(scene["arms"].as_array().unwrap().len(), 4);
+    assert_eq!(scene["run"], "newton, N = 40");
+    let t: Vec<f64> = frames.iter().map(|f| f["t"].as_f64().unwrap()).collect();
+    assert_eq!((t[0], t[40]), (0.0, 4.0));
+    assert!(t.windows(2).all(|w| w[0] < w[1]));
+    // The task's grasps, object_from_grasp: the tools must sit there on the animated box.
+    let grasps = [
+        [-0.7, -0.5, 0.0],
+        [0.7, -0.5, 0.0],
+        [0.7, 0.5, 0.0],
+        [-0.7, 0.5, 0.0],
+    ];
+    let size = scene["object_size"].as_array().unwrap();
+    assert_eq!(size.len(), 3);
+    for frame in frames {
+        let number = |v: &serde_json::Value| v.as_f64().unwrap();
+        let o: Vec<f64> = frame["object"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(number)
+            .collect();
+        let world_from_object = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(o[0], o[1], o[2]),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                o[6], o[3], o[4], o[5],
+            )),
+        );
+        for (i, grasp) in grasps.iter().enumerate() {
+            let tool: Vec<f64> = frame["tools"][i]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(number)
+                .collect();
+            let points: Vec<f64> = frame["points"][i]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(number)
+                .collect();
+            // Base, six joint origins, tool point; the last point is the tool's position.
+            assert_eq!(points.len(), 3 * 8);
+            assert_eq!(&points[21..], &tool[..3]);
+            let expected = world_from_object * nalgebra::Point3::new(grasp[0], grasp[1], grasp[2]);
+            let gap = (expected.coords - nalgebra::Vector3::new(tool[0], tool[1], tool[2])).norm();
+            // Positions are rounded to 1 um in the page; the newton plan itself is exact.
+            assert!(
+                gap < 5e-6,
+                "arm {i} at t = {}: {gap} m from its grasp",
+                frame["t"]
+            );
+        }
+    }
 }
