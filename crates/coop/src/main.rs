@@ -16,6 +16,7 @@ mod output;
 mod plan_cmd;
 mod report_cmd;
 mod report_html;
+mod report_png;
 
 /// Cooperative multi-arm motion planning (coop).
 ///

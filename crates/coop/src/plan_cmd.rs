@@ -61,6 +61,9 @@ pub struct PlanArgs {
     /// After the plans, write the figures and report.html of `coop report` into this directory.
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
+    /// With --report: each figure also as a PNG (as `coop report --png`).
+    #[arg(long)]
+    png: bool,
     /// No progress bar (there is one on a terminal for batches of a million instants or more).
     #[arg(long)]
     quiet: bool,
@@ -107,6 +110,9 @@ struct RunsJson {
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     if args.force && args.out.is_none() && args.report.is_none() {
         bail!("--force: it applies to the files of --out or --report; give one of them");
+    }
+    if args.png && args.report.is_none() {
+        bail!("--png: it applies to the figures of --report; give --report DIR");
     }
     let mut task = load_task(&args.task)?;
     if let Some(profile) = args.profile {
@@ -224,7 +230,14 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
         report_steps.sort_unstable();
         report_steps.dedup();
-        let line = crate::report_cmd::write_report(&task, &report_steps, &modes, dir, args.force)?;
+        let line = crate::report_cmd::write_report(
+            &task,
+            &report_steps,
+            &modes,
+            dir,
+            args.png,
+            args.force,
+        )?;
         eprint!("{line}");
     }
     if args.json {

@@ -31,6 +31,10 @@ pub struct ReportArgs {
     /// Modes, comma-separated (default: the task's `mode`).
     #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
     mode: Option<Vec<Mode>>,
+    /// Also write each figure as a PNG beside its SVG (same pixels on every machine: one
+    /// embedded font).
+    #[arg(long)]
+    png: bool,
     /// Replace figures that are already in DIR.
     #[arg(long)]
     force: bool,
@@ -465,23 +469,28 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
         bail!("--steps: {}", coop::task::steps_message(bad as i128));
     }
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
-    let text = write_report(&task, &steps, &modes, &args.out, args.force)?;
+    let text = write_report(&task, &steps, &modes, &args.out, args.png, args.force)?;
     crate::plan_cmd::print(&text)
 }
 
-/// Plans `task` for every mode and N and writes the figures into `dir` (refusing to replace
-/// figures already there unless `force`); returns a line naming them. `coop plan --report`
+/// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
+/// `png` (refusing to replace figures already there unless `force`); returns a line naming them. `coop plan --report`
 /// calls it with the plan's own task (after `--master`, `--profile`).
 pub fn write_report(
     task: &Task,
     steps: &[usize],
     modes: &[Mode],
     dir: &Path,
+    png: bool,
     force: bool,
 ) -> anyhow::Result<String> {
     let m = task.system.len();
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
     names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
+    if png {
+        let pngs: Vec<String> = names.iter().map(|n| n.replace(".svg", ".png")).collect();
+        names.extend(pngs);
+    }
     names.push(REPORT_HTML.to_owned());
     let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
     if !force && !existing.is_empty() {
@@ -597,6 +606,12 @@ pub fn write_report(
     }
     let svgs: Vec<&String> = names.iter().filter(|n| n.ends_with(".svg")).collect();
     crate::report_html::write(task, &runs, dir, &svgs)?;
+    if png {
+        for svg in &svgs {
+            let file = dir.join(svg);
+            crate::report_png::rasterise(&file, &file.with_extension("png"))?;
+        }
+    }
     Ok(format!(
         "wrote {} files to {}: {}\n",
         names.len(),

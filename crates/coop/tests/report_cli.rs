@@ -269,3 +269,53 @@ fn report_html_is_offline_and_its_box_sits_in_the_grippers() {
         }
     }
 }
+
+#[test]
+fn png_figures_have_the_svg_size_text_and_the_same_bytes_each_time() {
+    use resvg::tiny_skia::Pixmap;
+    let dir = scratch("png");
+    let out = dir.to_str().unwrap();
+    let args = [
+        "report",
+        "tasks/two-arms-bar.toml",
+        "--steps",
+        "40",
+        "--mode",
+        "newton",
+        "--png",
+        "--out",
+        out,
+    ];
+    stdout(&coop(&args));
+    for (name, width, height) in [
+        ("fig7-eps-p", 900, 560),
+        ("eps-o", 900, 560),
+        ("sigma-min", 900, 560),
+        ("fig6-snapshots", 1000, 760),
+        ("joints-arm1", 900, 560),
+        ("joints-arm2", 900, 560),
+    ] {
+        let png = Pixmap::load_png(dir.join(format!("{name}.png"))).unwrap();
+        assert_eq!((png.width(), png.height()), (width, height), "{name}");
+        // The title is text: dark pixels in the band above the plot, where only the caption
+        // is (no font would leave it white).
+        let dark = (12..34)
+            .flat_map(|y| (100..800).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let p = png.pixel(x, y).unwrap();
+                p.red() < 100 && p.green() < 100 && p.blue() < 100
+            })
+            .count();
+        assert!(dark > 200, "{name}: {dark} dark pixels in the title band");
+    }
+    let first = std::fs::read(dir.join("fig7-eps-p.png")).unwrap();
+    let forced: Vec<&str> = args.iter().copied().chain(["--force"]).collect();
+    stdout(&coop(&forced));
+    assert!(std::fs::read(dir.join("fig7-eps-p.png")).unwrap() == first);
+    // --png belongs to --report in `coop plan`.
+    let stderr = failure(&coop(&["plan", "tasks/two-arms-bar.toml", "--png"]));
+    assert!(
+        stderr.contains("--png: it applies to the figures of --report"),
+        "{stderr}"
+    );
+}
