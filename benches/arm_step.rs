@@ -59,7 +59,7 @@ fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
     fixtures::well_conditioned_configurations(model, CONFIGURATIONS, SEED, SIGMA_MIN)
         .iter()
         .map(|q| {
-            ArmStepper::new(model, std::array::from_fn(|k| q[k]))
+            ArmStepper::new(model, &q[..6])
                 .expect("a well-conditioned configuration")
                 .0
         })

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context as _, bail};
 use clap::Args;
 use coop::kinematics::ArmWorkspace;
-use coop::planner::{Mode, RunSummary, StepView};
+use coop::planner::{Joints, Mode, RunSummary, StepView};
 use coop::se3::{Isometry3, Vector3};
 use coop::task::{Task, load_task};
 use nalgebra::Point3;
@@ -70,7 +70,7 @@ pub(crate) struct Frame {
     pub t: f64,
     pub eps_p_mm: f64,
     pub eps_o_deg: f64,
-    pub q: Vec<[f64; 6]>,
+    pub q: Vec<Joints>,
     pub desired_world_from_master_grasp: Isometry3<f64>,
 }
 
@@ -82,10 +82,10 @@ pub(crate) struct Series {
     t: Vec<f64>,
     eps_p_mm: Vec<f64>,
     eps_o_deg: Vec<f64>,
-    q: Vec<Vec<[f64; 6]>>,
+    q: Vec<Vec<Joints>>,
     sigma: Vec<Vec<f64>>,
     /// At each snapshot instant: its time, each arm's configuration, the desired master grasp.
-    snapshots: Vec<(f64, Vec<[f64; 6]>, Isometry3<f64>)>,
+    snapshots: Vec<(f64, Vec<Joints>, Isometry3<f64>)>,
     /// At most [`ANIMATION_FRAMES`] instants, evenly spread from t = 0 to t_f.
     pub frames: Vec<Frame>,
     /// The planner's summary (set once the run is over).
@@ -148,7 +148,7 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
             series.eps_p_mm.push(bin_p.max(FLOOR));
             series.eps_o_deg.push(bin_o.max(FLOOR));
             for i in 0..m {
-                series.q[i].push(step.q[i]);
+                series.q[i].push(step.q[i].clone());
                 series.sigma[i].push(step.sigma_min[i]);
             }
             bin_p = 0.0;
@@ -320,7 +320,7 @@ pub(crate) type ArmGeometry = (Vec<Vector3<f64>>, Isometry3<f64>);
 pub(crate) fn arm_geometry(
     task: &Task,
     workspaces: &mut [ArmWorkspace],
-    q: &[[f64; 6]],
+    q: &[Joints],
 ) -> anyhow::Result<Vec<ArmGeometry>> {
     let mut arms = Vec::with_capacity(q.len());
     for ((arm, ws), q) in task.system.arms().iter().zip(workspaces).zip(q) {

@@ -271,6 +271,34 @@ impl ArmModel {
         Ok(())
     }
 
+    /// The base-aligned Jacobian of an arm with any number of joints, written column by
+    /// column into `columns` (`6 n` values, column-major as nalgebra stores a matrix; the
+    /// redundant-arm step of `coop-planner` reads it into a zero-padded fixed-size matrix).
+    /// Same columns as [`ArmModel::base_aligned_jacobian6`], from the frames of the last forward
+    /// kinematics in `ws`.
+    pub fn base_aligned_jacobian_columns_into(
+        &self,
+        ws: &ArmWorkspace,
+        columns: &mut [f64],
+    ) -> Result<(), StepError> {
+        let n = self.dof();
+        if columns.len() != 6 * n {
+            return Err(StepError::JointVector(JointVectorError::WrongLength {
+                expected: 6 * n,
+                got: columns.len(),
+            }));
+        }
+        let p = ws.base_from_tool.columns[3];
+        for ((out, joint), (_, kind)) in columns
+            .chunks_exact_mut(6)
+            .zip(&ws.base_from_joint)
+            .zip(&self.links)
+        {
+            out.copy_from_slice(&jacobian_column(&p, joint, *kind));
+        }
+        Ok(())
+    }
+
     /// `diag(R, R) xi_body`, `R` the tool rotation of the last forward kinematics in `ws`.
     pub fn body_twist_in_base_axes(&self, ws: &ArmWorkspace, xi_body: &Twist) -> Vector6<f64> {
         let [v, w] = rotate_to_base(ws, xi_body);
@@ -290,31 +318,35 @@ impl ArmModel {
         ) else {
             return Err(StepError::NotSixJoints { dof: self.dof() });
         };
-        let jacobian_column = |joint: &Affine, kind: JointKind| {
-            let [_, _, a, o] = joint.columns;
-            match kind {
-                JointKind::Revolute => {
-                    let d = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-                    [
-                        a[1] * d[2] - a[2] * d[1],
-                        a[2] * d[0] - a[0] * d[2],
-                        a[0] * d[1] - a[1] * d[0],
-                        a[0],
-                        a[1],
-                        a[2],
-                    ]
-                }
-                JointKind::Prismatic => [a[0], a[1], a[2], 0.0, 0.0, 0.0],
-            }
-        };
         Ok([
-            jacobian_column(&frames[0], links[0].1),
-            jacobian_column(&frames[1], links[1].1),
-            jacobian_column(&frames[2], links[2].1),
-            jacobian_column(&frames[3], links[3].1),
-            jacobian_column(&frames[4], links[4].1),
-            jacobian_column(&frames[5], links[5].1),
+            jacobian_column(&p, &frames[0], links[0].1),
+            jacobian_column(&p, &frames[1], links[1].1),
+            jacobian_column(&p, &frames[2], links[2].1),
+            jacobian_column(&p, &frames[3], links[3].1),
+            jacobian_column(&p, &frames[4], links[4].1),
+            jacobian_column(&p, &frames[5], links[5].1),
         ])
+    }
+}
+
+/// One column of the base-aligned Jacobian: `[z_k x (p_tool - p_k); z_k]` for a revolute
+/// joint, `[z_k; 0]` for a prismatic one; `p` is the tool origin.
+#[inline(always)]
+fn jacobian_column(p: &[f64; 3], joint: &Affine, kind: JointKind) -> [f64; 6] {
+    let [_, _, a, o] = joint.columns;
+    match kind {
+        JointKind::Revolute => {
+            let d = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+            [
+                a[1] * d[2] - a[2] * d[1],
+                a[2] * d[0] - a[0] * d[2],
+                a[0] * d[1] - a[1] * d[0],
+                a[0],
+                a[1],
+                a[2],
+            ]
+        }
+        JointKind::Prismatic => [a[0], a[1], a[2], 0.0, 0.0, 0.0],
     }
 }
 

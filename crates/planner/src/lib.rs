@@ -69,7 +69,7 @@ pub use coop_metrics::MetricPairs;
 use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
 use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
 
-pub use arm::ArmStepper;
+pub use arm::{ArmStepper, Joints, MAX_JOINTS};
 pub use conditioning::ConditioningCounts;
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
@@ -249,6 +249,12 @@ pub struct PlannerSettings {
     /// The time profile `tau = s(t / t_f)`: the instants are evenly spaced in time, at
     /// `tau_k = s(k / N)` ([`TimeScaling`]; the paper's is linear).
     pub time_scaling: TimeScaling,
+    /// Redundant arms (more than six joints): the gain `k` of the null-space motion
+    /// `-k (I - J^+ J) grad H(q)` per unit of `tau` that keeps joints near the middle of their
+    /// ranges without moving the tool ([`ArmStepper`]); 0 gives the bare least-norm rates, which
+    /// let the joints wander in the null space. No effect on six-joint arms. In Newton mode the
+    /// term rides on each instant's first iteration; the later ones only correct the pose.
+    pub null_space_gain: f64,
 }
 
 impl Default for PlannerSettings {
@@ -266,6 +272,7 @@ impl Default for PlannerSettings {
             metric_pairs: MetricPairs::All,
             reinit_every: None,
             time_scaling: TimeScaling::Linear,
+            null_space_gain: 1.0,
         }
     }
 }
@@ -277,9 +284,13 @@ pub enum PlanError {
     /// The settings are not usable.
     #[error("invalid settings: {0}")]
     Settings(String),
-    /// An arm does not have 6 joints, so eq. (20) has no unique solution.
-    #[error("arm `{arm}` has {dof} joints; the differential planner needs 6")]
-    NotSixJoints {
+    /// An arm has fewer than 6 joints (it cannot follow the 6 constrained directions of a
+    /// rigid grasp) or more than [`MAX_JOINTS`].
+    #[error(
+        "arm `{arm}` has {dof} joints; the planner needs 6 to {MAX_JOINTS}: a rigid grasp \
+         constrains all 6 directions of the tool, so fewer joints cannot follow the motion"
+    )]
+    JointCount {
         /// Arm name.
         arm: String,
         /// Its joints.
@@ -383,7 +394,7 @@ pub struct StepView<'a> {
     /// Normalised time `tau = k / N`.
     pub tau: f64,
     /// Every arm's configuration.
-    pub q: &'a [[f64; 6]],
+    pub q: &'a [Joints],
     /// Every arm's actual tool pose in the world.
     pub world_from_tool: &'a [Isometry3<f64>],
     /// The desired master grasp frame at this instant.
@@ -440,7 +451,7 @@ pub struct RunSummary {
     /// The master grasp frame reached at the end, from the master's actual tool pose.
     pub final_world_from_master_grasp: Isometry3<f64>,
     /// Every arm's initial configuration (Step 0).
-    pub initial_q: Vec<[f64; 6]>,
+    pub initial_q: Vec<Joints>,
     /// How the per-step `sigma_min` values were obtained, over all arms (the summary's exact
     /// SVDs above not counted).
     pub conditioning: ConditioningCounts,
@@ -452,7 +463,7 @@ pub struct PlanStep {
     /// Time (s).
     pub t: f64,
     /// Every arm's configuration.
-    pub q: Vec<[f64; 6]>,
+    pub q: Vec<Joints>,
     /// Errors.
     pub metrics: StepMetrics,
     /// Every arm's `sigma_min`.
@@ -469,12 +480,16 @@ pub struct Plan {
 impl Plan {
     /// Joint-rate estimates `(q_{k+1} - q_k) / dt` of arm `arm` for each segment (N of them).
     #[track_caller]
-    pub fn joint_rates(&self, arm: usize) -> Vec<[f64; 6]> {
+    pub fn joint_rates(&self, arm: usize) -> Vec<Joints> {
         self.steps
             .windows(2)
             .map(|w| {
                 let dt = w[1].t - w[0].t;
-                std::array::from_fn(|j| (w[1].q[arm][j] - w[0].q[arm][j]) / dt)
+                w[1].q[arm]
+                    .iter()
+                    .zip(&w[0].q[arm])
+                    .map(|(b, a)| (b - a) / dt)
+                    .collect()
             })
             .collect()
     }
@@ -544,6 +559,7 @@ fn check_settings(settings: &PlannerSettings) -> Result<(), PlanError> {
         ("min_sigma", settings.min_sigma),
         ("initial_tolerance", settings.initial_tolerance),
         ("sigma_tolerance", settings.sigma_tolerance),
+        ("null_space_gain", settings.null_space_gain),
     ] {
         if !(value.is_finite() && value >= 0.0) {
             return Err(PlanError::Settings(format!(
@@ -572,7 +588,7 @@ fn initial_configurations(
     world_from_master_grasp: &Isometry3<f64>,
     initial: &[InitialConfiguration],
     settings: &PlannerSettings,
-) -> Result<Vec<[f64; 6]>, PlanError> {
+) -> Result<Vec<Joints>, PlanError> {
     if initial.len() != system.len() {
         return Err(PlanError::InitialCount {
             given: initial.len(),
@@ -589,24 +605,32 @@ fn initial_configurations(
         let target = system.desired_base_from_tool(i, world_from_master_grasp);
         let mut ws = ArmWorkspace::new(model);
         let closed_form = SphericalWristIk::new(model);
-        let q: [f64; 6] = match (how, closed_form) {
-            (InitialConfiguration::Branch(branch), Ok(ik)) => {
-                ik.solve_branch(&target, *branch)
-                    .map_err(|e| unreachable(e.to_string()))?
-                    .q
-            }
+        // A Given or Near vector must fit the arm (the Joints below would not hold more).
+        if let InitialConfiguration::Near(q) | InitialConfiguration::Given(q) = how {
+            model
+                .check_joint_vector(q)
+                .map_err(|e| unreachable(e.to_string()))?;
+        }
+        let q: Joints = match (how, closed_form) {
+            (InitialConfiguration::Branch(branch), Ok(ik)) => ik
+                .solve_branch(&target, *branch)
+                .map_err(|e| unreachable(e.to_string()))?
+                .q
+                .into_iter()
+                .collect(),
             (InitialConfiguration::Branch(branch), Err(e)) => {
                 return Err(unreachable(format!("branch {branch} asked, but {e}")));
             }
-            (InitialConfiguration::Near(reference), Ok(ik)) => {
-                ik.solve_nearest(&target, reference)
-                    .map_err(|e| unreachable(e.to_string()))?
-                    .q
-            }
+            (InitialConfiguration::Near(reference), Ok(ik)) => ik
+                .solve_nearest(&target, reference)
+                .map_err(|e| unreachable(e.to_string()))?
+                .q
+                .into_iter()
+                .collect(),
             (InitialConfiguration::Near(seed), Err(_)) => {
                 let mut q = seed.clone();
                 match model.solve_ik(&mut ws, &target, &mut q, &IkSettings::default()) {
-                    Ok(_) => std::array::from_fn(|j| q[j]),
+                    Ok(_) => q.iter().copied().collect(),
                     Err(IkError::NotConverged { residual, .. }) => {
                         return Err(unreachable(format!(
                             "numeric IK stopped at residual {residual:.3e}"
@@ -624,7 +648,7 @@ fn initial_configurations(
                         "the given configuration misses the grasp by a residual of {residual:.3e}"
                     )));
                 }
-                std::array::from_fn(|j| q[j])
+                q.iter().copied().collect()
             }
         };
         let residual = model
@@ -715,12 +739,12 @@ fn reinitialised(
     model: &coop_kinematics::ArmModel,
     closed_form: Option<&SphericalWristIk>,
     target: &Isometry3<f64>,
-    q: &[f64; 6],
-) -> Result<[f64; 6], String> {
+    q: &[f64],
+) -> Result<Joints, String> {
     match closed_form {
         Some(ik) => ik
             .solve_nearest(target, q)
-            .map(|s| s.q)
+            .map(|s| s.q.into_iter().collect())
             .map_err(|e| e.to_string()),
         None => {
             let mut ws = ArmWorkspace::new(model);
@@ -728,14 +752,14 @@ fn reinitialised(
             model
                 .solve_ik(&mut ws, target, &mut q, &IkSettings::default())
                 .map_err(|e| e.to_string())?;
-            Ok(std::array::from_fn(|j| q[j]))
+            Ok(q.iter().copied().collect())
         }
     }
 }
 
 /// Plans the motion: Steps 0-5 of Sec. 3.3, calling `visitor` at every instant 0..=N.
 ///
-/// Every arm must have 6 joints. Errors are typed and name the arm, the step and the figure; no
+/// Every arm needs 6 to [`MAX_JOINTS`] joints. Errors are typed and name the arm, the step and the figure; no
 /// NaN reaches the visitor.
 pub fn plan(
     system: &CooperativeSystem,
@@ -746,8 +770,8 @@ pub fn plan(
 ) -> Result<RunSummary, PlanError> {
     check_settings(settings)?;
     for arm in system.arms() {
-        if arm.model.dof() != 6 {
-            return Err(PlanError::NotSixJoints {
+        if !(6..=MAX_JOINTS).contains(&arm.model.dof()) {
+            return Err(PlanError::JointCount {
                 arm: arm.name.clone(),
                 dof: arm.model.dof(),
             });
@@ -763,7 +787,7 @@ pub fn plan(
     let mut arms: Vec<ArmStepper<'_>> = Vec::with_capacity(m);
     // Each arm's lowest reported value and where it was reported: the exact value there is
     // computed once, at the end.
-    let mut lowest: Vec<(f64, [f64; 6])> = Vec::with_capacity(m);
+    let mut lowest: Vec<(f64, Joints)> = Vec::with_capacity(m);
     let mut summary = MetricsSummary::default();
     let table = MetricsTable::with_pairs(system, settings.metric_pairs);
     let mut max_iterations = 0;
@@ -782,13 +806,13 @@ pub fn plan(
     // Instant 0.
     for (i, arm) in system.arms().iter().enumerate() {
         let (stepper, sigma) =
-            ArmStepper::new(&arm.model, q[i]).map_err(|e| PlanError::Unreachable {
+            ArmStepper::new(&arm.model, &q[i]).map_err(|e| PlanError::Unreachable {
                 arm: arm.name.clone(),
                 reason: e.to_string(),
             })?;
         world_from_tool[i] = arm.world_from_base * stepper.base_from_tool();
         sigma_min[i] = sigma;
-        lowest.push((sigma, q[i]));
+        lowest.push((sigma, q[i].clone()));
         arms.push(stepper);
     }
     let metrics = table.step_metrics(&world_from_tool, &desired);
@@ -850,25 +874,27 @@ pub fn plan(
             // The stepper holds FK and the Jacobian at q[i]: from instant 0 or the step before.
             sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, settings.min_sigma);
             if sigma_min[i] < lowest[i].0 {
-                lowest[i] = (sigma_min[i], q[i]);
+                lowest[i] = (sigma_min[i], q[i].clone());
             }
             // NaN must fail the test too.
             if sigma_min[i].is_nan() || sigma_min[i] < settings.min_sigma {
                 return Err(singular(sigma_min[i]));
             }
+            // The null-space motion of a redundant arm over this segment (per unit of tau).
+            let gain = settings.null_space_gain;
             let used = match settings.mode {
                 Mode::OpenLoop => {
                     stepper
-                        .step(&system.tool_twist(i, &xi_path))
+                        .step_with_null_space(&system.tool_twist(i, &xi_path), gain * h)
                         .map_err(step_error)?;
                     0
                 }
                 Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => {
                     let [start, middle, end] = velocities.map(|v| system.tool_twist(i, &v));
                     if settings.mode == Mode::OpenLoopRk2 {
-                        stepper.midpoint(&start, &middle, h)
+                        stepper.midpoint(&start, &middle, h, gain)
                     } else {
-                        stepper.rk4(&start, &middle, &end, h)
+                        stepper.rk4(&start, &middle, &end, h, gain)
                     }
                     .map_err(step_error)?;
                     0
@@ -876,7 +902,7 @@ pub fn plan(
                 Mode::ClosedLoop => {
                     let target = system.desired_base_from_tool(i, &next);
                     stepper
-                        .step(&stepper.residual(&target))
+                        .step_with_null_space(&stepper.residual(&target), gain * h)
                         .map_err(step_error)?;
                     1
                 }
@@ -898,7 +924,10 @@ pub fn plan(
                                 });
                             }
                         }
-                        stepper.step(&xi).map_err(step_error)?;
+                        let weight = if used == 0 { gain * h } else { 0.0 };
+                        stepper
+                            .step_with_null_space(&xi, weight)
+                            .map_err(step_error)?;
                         used += 1;
                     }
                     used
@@ -918,11 +947,11 @@ pub fn plan(
                     reinitialised(&arm.model, closed_forms[i].as_ref(), &target, stepper.q())
                         .map_err(fail)?;
                 conditioning += stepper.conditioning_counts();
-                *stepper = ArmStepper::new(&arm.model, q_new)
+                *stepper = ArmStepper::new(&arm.model, &q_new)
                     .map_err(|e| fail(e.to_string()))?
                     .0;
             }
-            q[i] = *stepper.q();
+            q[i].copy_from_slice(stepper.q());
             if settings.check_joint_limits {
                 for (j, (joint, &value)) in arm.model.joints().iter().zip(&q[i]).enumerate() {
                     if !joint.limits.contains(value) {

@@ -13,7 +13,7 @@ use std::str::FromStr;
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::JointLimits;
 
-use crate::{StepView, StepVisitor};
+use crate::{Joints, MAX_JOINTS, StepView, StepVisitor};
 
 /// The profile `tau = s(u)`, `u = t / t_f`, of a plan: `s(0) = 0`, `s(1) = 1`, increasing.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -174,39 +174,43 @@ impl JointUse {
 /// speed itself; the cubic, quintic and trapezoidal profiles start and stop at zero speed.
 #[derive(Clone, Debug)]
 pub struct LimitCheck {
-    joints: Vec<[JointUse; 6]>,
-    previous: Vec<[f64; 6]>,
-    before_previous: Vec<[f64; 6]>,
+    joints: Vec<Vec<JointUse>>,
+    previous: Vec<Joints>,
+    before_previous: Vec<Joints>,
     previous_t: f64,
     seen: usize,
     first_violation: Option<Violation>,
 }
 
 impl LimitCheck {
-    /// A check for the arms of `system` (each with 6 joints; others get unbounded limits).
+    /// A check for the arms of `system`, each joint against the limits of its model.
     pub fn new(system: &CooperativeSystem) -> Self {
-        let m = system.len();
-        let joints = system
+        let joints: Vec<Vec<JointUse>> = system
             .arms()
             .iter()
             .map(|arm| {
-                std::array::from_fn(|j| JointUse {
-                    limits: arm
-                        .model
-                        .joints()
-                        .get(j)
-                        .map_or(JointLimits::UNBOUNDED, |joint| joint.limits),
-                    min: f64::INFINITY,
-                    max: f64::NEG_INFINITY,
-                    peak_speed: 0.0,
-                    peak_acceleration: 0.0,
-                })
+                arm.model
+                    .joints()
+                    .iter()
+                    .map(|joint| JointUse {
+                        limits: joint.limits,
+                        min: f64::INFINITY,
+                        max: f64::NEG_INFINITY,
+                        peak_speed: 0.0,
+                        peak_acceleration: 0.0,
+                    })
+                    .collect()
             })
+            .collect();
+        // Room for each arm's joints, so that the visits copy without allocating.
+        let zeros: Vec<Joints> = joints
+            .iter()
+            .map(|j| std::iter::repeat_n(0.0, j.len().min(MAX_JOINTS)).collect())
             .collect();
         Self {
             joints,
-            previous: vec![[0.0; 6]; m],
-            before_previous: vec![[0.0; 6]; m],
+            previous: zeros.clone(),
+            before_previous: zeros,
             previous_t: 0.0,
             seen: 0,
             first_violation: None,
@@ -214,7 +218,7 @@ impl LimitCheck {
     }
 
     /// Per arm, what each joint did.
-    pub fn joints(&self) -> &[[JointUse; 6]] {
+    pub fn joints(&self) -> &[Vec<JointUse>] {
         &self.joints
     }
 
@@ -295,8 +299,9 @@ impl StepVisitor for LimitCheck {
                     });
                 }
             }
-            self.before_previous[arm] = self.previous[arm];
-            self.previous[arm] = *q;
+            // Inline copies (each arm's Joints were sized in `new`): no allocation per visit.
+            self.before_previous[arm].copy_from_slice(&self.previous[arm]);
+            self.previous[arm].copy_from_slice(q);
         }
         self.previous_t = step.t;
         self.seen += 1;

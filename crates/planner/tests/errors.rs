@@ -193,7 +193,7 @@ fn bad_settings_and_non_six_joint_arms_are_refused() {
     .unwrap_err();
     assert_eq!(
         error,
-        PlanError::NotSixJoints {
+        PlanError::JointCount {
             arm: "R2".into(),
             dof: 3
         }

@@ -270,12 +270,12 @@ fn sigma_min_along_the_plan(
         .iter()
         .map(|a| ArmWorkspace::new(&a.model))
         .collect();
-    let mut previous_q: Option<Vec<[f64; 6]>> = None;
+    let mut previous_q: Option<Vec<coop_planner::Joints>> = None;
     let mut lowest = vec![f64::INFINITY; 3];
     let (mut shortfall, mut exact_count) = (0.0f64, 0);
     let mut check = |view: &coop_planner::StepView<'_>| {
         // sigma_min of an instant is taken where the step that led there started.
-        let at: Vec<[f64; 6]> = previous_q.clone().unwrap_or_else(|| view.q.to_vec());
+        let at: Vec<coop_planner::Joints> = previous_q.clone().unwrap_or_else(|| view.q.to_vec());
         for (i, arm) in system.arms().iter().enumerate() {
             arm.model
                 .jacobian(&mut workspaces[i], &at[i], Frame::Body)

@@ -10,7 +10,8 @@ use common::{paper_system, turned};
 use coop_grasp::{CooperativeArm, CooperativeSystem};
 use coop_kinematics::ik::Branch;
 use coop_planner::{
-    InitialConfiguration, Mode, Motion, PlanCollector, PlanError, PlannerSettings, StepView, plan,
+    InitialConfiguration, Joints, Mode, Motion, PlanCollector, PlanError, PlannerSettings,
+    StepView, plan,
 };
 use coop_se3::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3, log_se3};
 use proptest::prelude::*;
@@ -73,7 +74,7 @@ fn trajectories(
     system: &CooperativeSystem,
     motion: &Motion,
     steps: usize,
-) -> Result<Vec<Vec<[f64; 6]>>, PlanError> {
+) -> Result<Vec<Vec<Joints>>, PlanError> {
     let initial = vec![InitialConfiguration::Branch(branch()); system.len()];
     let settings = PlannerSettings {
         steps,
