@@ -1,5 +1,6 @@
 //! Criterion benches of the planner's per-arm step ([`coop_planner::ArmStepper`]), for the
-//! Staubli RX-90L and the PUMA 560, in each mode as `coop_planner::plan` runs it:
+//! Staubli RX-90L, the PUMA 560 and the 7-joint Franka Emika Panda (the redundant path: least-norm
+//! rates through a QR of J^T), in each mode as `coop_planner::plan` runs it:
 //!
 //! - `open-loop`: the conditioning check (`sigma_min`), the tool twist of eq. (18) from the
 //!   segment's twist, the solve of eq. (20), the update and the forward kinematics and Jacobian
@@ -59,7 +60,7 @@ fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
     fixtures::well_conditioned_configurations(model, CONFIGURATIONS, SEED, SIGMA_MIN)
         .iter()
         .map(|q| {
-            ArmStepper::new(model, &q[..6])
+            ArmStepper::new(model, q)
                 .expect("a well-conditioned configuration")
                 .0
         })
@@ -67,7 +68,14 @@ fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
 }
 
 fn arm_step(c: &mut Criterion) {
-    for (name, model) in [("rx90l", robots::rx90l()), ("puma560", robots::puma560())] {
+    // The Panda (7 joints) takes the redundant path: a QR of J^T per step instead of the 6 x 6
+    // elimination.
+    let arms = [
+        ("rx90l", robots::rx90l()),
+        ("puma560", robots::puma560()),
+        ("panda", robots::panda()),
+    ];
+    for (name, model) in arms {
         let mut group = c.benchmark_group(format!("arm-step/{name}"));
         // A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
         let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);

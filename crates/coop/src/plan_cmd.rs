@@ -725,6 +725,8 @@ struct CsvWriter {
     trajectory: AtomicFile,
     errors: AtomicFile,
     names: Vec<String>,
+    /// The q columns of the trajectory file.
+    dof: usize,
     failure: Option<io::Error>,
 }
 
@@ -733,7 +735,16 @@ impl CsvWriter {
         let names: Vec<String> = task.arms.iter().map(|a| a.name.clone()).collect();
         let mut trajectory = AtomicFile::create(dir, &format!("trajectory-{mode}-N{n}.csv"))?;
         let mut errors = AtomicFile::create(dir, &format!("errors-{mode}-N{n}.csv"))?;
-        let joints: Vec<String> = (1..=6).map(|j| format!("q{j}")).collect();
+        // One row per arm and instant: as many q columns as the arm with the most joints has,
+        // the cells past an arm's own joints left empty.
+        let dof = task
+            .system
+            .arms()
+            .iter()
+            .map(|a| a.model.dof())
+            .max()
+            .unwrap_or(6);
+        let joints: Vec<String> = (1..=dof).map(|j| format!("q{j}")).collect();
         let sigmas: Vec<String> = names.iter().map(|a| format!("sigma_min_{a}")).collect();
         (|| -> io::Result<()> {
             writeln!(trajectory.writer, "step,t,arm,{}", joints.join(","))?;
@@ -748,6 +759,7 @@ impl CsvWriter {
             trajectory,
             errors,
             names,
+            dof,
             failure: None,
         })
     }
@@ -759,6 +771,9 @@ impl CsvWriter {
             write!(w, "{},{:?},{name}", s.step, s.t)?;
             for v in q {
                 write!(w, ",{v:?}")?;
+            }
+            for _ in q.len()..self.dof {
+                write!(w, ",")?;
             }
             writeln!(w)?;
         }

@@ -564,8 +564,8 @@ pub fn write_report(
         &[],
     )?;
     snapshots_figure(&out(FIGURES[3]), task, last)?;
-    let joint_names: Vec<String> = (1..=6).map(|j| format!("q{j}")).collect();
     for (i, arm) in task.system.arms().iter().enumerate() {
+        let joint_names: Vec<String> = (1..=arm.model.dof()).map(|j| format!("q{j}")).collect();
         let curves: Vec<Curve<'_>> = joint_names
             .iter()
             .enumerate()

@@ -397,6 +397,7 @@ struct PlannerSection {
     sigma_tolerance: Option<f64>,
     metric_pairs: Option<String>,
     reinit_every: Option<i64>,
+    null_space_gain: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -938,6 +939,9 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
     }
     if let Some(v) = positive("planner.min_sigma", planner.min_sigma, true)? {
         settings.min_sigma = v;
+    }
+    if let Some(v) = positive("planner.null_space_gain", planner.null_space_gain, true)? {
+        settings.null_space_gain = v;
     }
     if let Some(v) = positive("planner.sigma_tolerance", planner.sigma_tolerance, true)? {
         if v >= 1.0 {

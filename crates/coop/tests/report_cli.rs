@@ -17,29 +17,6 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// The curves of a plotters SVG: its 2-pixel polylines (axes, ticks, grid and limits are 1).
-fn curves(svg: &str) -> usize {
-    svg.split("<polyline")
-        .skip(1)
-        .filter(|element| {
-            let tag = &element[..element.find('>').unwrap()];
-            tag.contains("stroke-width=\"2\"")
-        })
-        .count()
-}
-
-/// The texts of an SVG (`<text ...>TEXT</text>`).
-fn texts(svg: &str) -> Vec<String> {
-    svg.split("<text")
-        .skip(1)
-        .map(|t| {
-            let start = t.find('>').unwrap() + 1;
-            let end = t.find("</text>").unwrap();
-            t[start..end].trim().to_owned()
-        })
-        .collect()
-}
-
 #[test]
 fn the_paper_report_has_one_curve_per_run_labelled_axes_and_the_joint_limits() {
     let dir = scratch("paper");
@@ -168,14 +145,6 @@ fn plan_report_draws_the_figures_of_its_own_runs() {
     assert_eq!(curves(&fig7), 2);
     assert!(texts(&fig7).iter().any(|t| t == "closed-loop, N = 80"));
     assert!(dir.join("joints-arm2.svg").exists());
-}
-
-/// The JSON block of report.html that its 3D view animates.
-fn scene(html: &str) -> serde_json::Value {
-    let open = "<script type=\"application/json\" id=\"coop-data\">";
-    let start = html.find(open).unwrap() + open.len();
-    let end = start + html[start..].find("</script>").unwrap();
-    serde_json::from_str(&html[start..end]).unwrap()
 }
 
 #[test]

@@ -249,11 +249,14 @@ pub struct PlannerSettings {
     /// The time profile `tau = s(t / t_f)`: the instants are evenly spaced in time, at
     /// `tau_k = s(k / N)` ([`TimeScaling`]; the paper's is linear).
     pub time_scaling: TimeScaling,
-    /// Redundant arms (more than six joints): the gain `k` of the null-space motion
+    /// Redundant arms (more than six joints): the gain `k` (rad^2) of the null-space motion
     /// `-k (I - J^+ J) grad H(q)` per unit of `tau` that keeps joints near the middle of their
     /// ranges without moving the tool ([`ArmStepper`]); 0 gives the bare least-norm rates, which
-    /// let the joints wander in the null space. No effect on six-joint arms. In Newton mode the
-    /// term rides on each instant's first iteration; the later ones only correct the pose.
+    /// let the joints wander in the null space. The default, 10, pulls a joint with a half-range
+    /// of 3 rad back towards its centre by about a factor e over the motion (`exp(-k / r^2)`,
+    /// where the null space allows); far larger gains make the first steps jump. No effect on
+    /// six-joint arms. In Newton mode the term rides on each instant's first iteration; the later
+    /// ones only correct the pose.
     pub null_space_gain: f64,
 }
 
@@ -272,7 +275,7 @@ impl Default for PlannerSettings {
             metric_pairs: MetricPairs::All,
             reinit_every: None,
             time_scaling: TimeScaling::Linear,
-            null_space_gain: 1.0,
+            null_space_gain: 10.0,
         }
     }
 }

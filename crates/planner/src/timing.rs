@@ -250,18 +250,29 @@ impl StepVisitor for LimitCheck {
     fn visit(&mut self, step: &StepView<'_>) {
         let dt = step.t - self.previous_t;
         let (per_dt, per_dt2) = (1.0 / dt, 1.0 / (dt * dt));
-        for (arm, q) in step.q.iter().enumerate() {
-            for (j, &value) in q.iter().enumerate() {
+        // Zipped rather than indexed: no bounds checks in the loop that runs on every joint of
+        // every instant.
+        let arms = step
+            .q
+            .iter()
+            .zip(&mut self.joints)
+            .zip(self.previous.iter_mut().zip(&mut self.before_previous));
+        for (arm, ((q, joints), (previous, before_previous))) in arms.enumerate() {
+            let values = q
+                .iter()
+                .zip(joints.iter_mut())
+                .zip(previous.iter_mut().zip(before_previous.iter_mut()));
+            for (j, ((&value, joint), (previous, before_previous))) in values.enumerate() {
                 let (speed, acceleration) = match self.seen {
                     0 => (0.0, 0.0),
-                    1 => ((value - self.previous[arm][j]) * per_dt, 0.0),
+                    1 => ((value - *previous) * per_dt, 0.0),
                     _ => (
-                        (value - self.previous[arm][j]) * per_dt,
-                        (value - 2.0 * self.previous[arm][j] + self.before_previous[arm][j])
-                            * per_dt2,
+                        (value - *previous) * per_dt,
+                        (value - 2.0 * *previous + *before_previous) * per_dt2,
                     ),
                 };
-                let joint = &mut self.joints[arm][j];
+                *before_previous = *previous;
+                *previous = value;
                 joint.min = joint.min.min(value);
                 joint.max = joint.max.max(value);
                 joint.peak_speed = joint.peak_speed.max(speed.abs());
@@ -299,9 +310,6 @@ impl StepVisitor for LimitCheck {
                     });
                 }
             }
-            // Inline copies (each arm's Joints were sized in `new`): no allocation per visit.
-            self.before_previous[arm].copy_from_slice(&self.previous[arm]);
-            self.previous[arm].copy_from_slice(q);
         }
         self.previous_t = step.t;
         self.seen += 1;

@@ -64,3 +64,34 @@ pub fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
+
+/// The curves of a plotters SVG: its 2-pixel polylines (axes, ticks, grid and limits are 1).
+pub fn curves(svg: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|element| {
+            let tag = &element[..element.find('>').unwrap()];
+            tag.contains("stroke-width=\"2\"")
+        })
+        .count()
+}
+
+/// The texts of an SVG (`<text ...>TEXT</text>`).
+pub fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let start = t.find('>').unwrap() + 1;
+            let end = t.find("</text>").unwrap();
+            t[start..end].trim().to_owned()
+        })
+        .collect()
+}
+
+/// The JSON block of report.html that its 3D view animates.
+pub fn scene(html: &str) -> serde_json::Value {
+    let open = "<script type=\"application/json\" id=\"coop-data\">";
+    let start = html.find(open).unwrap() + open.len();
+    let end = start + html[start..].find("</script>").unwrap();
+    serde_json::from_str(&html[start..end]).unwrap()
+}
