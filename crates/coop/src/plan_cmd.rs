@@ -77,6 +77,19 @@ pub struct PlanArgs {
     threads: Option<u16>,
 }
 
+/// One degraded step of a run (`coop_planner::DegradedStep`).
+#[derive(Serialize, Clone, Debug)]
+struct DegradedJson {
+    step: usize,
+    t: f64,
+    arm: String,
+    sigma_min: f64,
+    lambda: f64,
+    scale: f64,
+    eps_p_m: f64,
+    newton_residual: f64,
+}
+
 /// One run's figures, the documented `--json` format.
 #[derive(Serialize, Clone, Debug)]
 struct RunJson {
@@ -88,8 +101,16 @@ struct RunJson {
     master_position_error_max_m: f64,
     master_orientation_error_max_rad: f64,
     sigma_min: Vec<f64>,
-    /// t_f of the run (s): the task's, or the one --fastest found.
+    /// t_f of the run (s): the task's, or the one --fastest found; later when `singularity =
+    /// "damped"` slowed the motion.
     duration_s: f64,
+    /// Steps taken: N, or more when the motion was slowed near a singularity.
+    steps_taken: usize,
+    /// Steps taken near a singularity (damped and slowed, `singularity = "damped"`).
+    degraded_steps: Vec<DegradedJson>,
+    /// The largest eps_p over the instants reached by regular steps, and by degraded ones (m).
+    eps_p_max_regular_m: f64,
+    eps_p_max_degraded_m: Option<f64>,
     /// The time profile.
     profile: String,
     /// Every joint stayed within its position, speed and acceleration limits.
@@ -488,7 +509,24 @@ fn run_one(
         master_position_error_max_m: m.master_position_error.max,
         master_orientation_error_max_rad: m.master_orientation_error.max,
         sigma_min: summary.sigma_min,
-        duration_s: settings.duration,
+        duration_s: summary.duration,
+        steps_taken: summary.steps_taken,
+        eps_p_max_regular_m: summary.eps_p_max_regular,
+        eps_p_max_degraded_m: summary.degraded.iter().map(|d| d.eps_p).reduce(f64::max),
+        degraded_steps: summary
+            .degraded
+            .iter()
+            .map(|d| DegradedJson {
+                step: d.step,
+                t: d.t,
+                arm: task.arms[d.arm].name.clone(),
+                sigma_min: d.sigma_min,
+                lambda: d.lambda,
+                scale: d.scale,
+                eps_p_m: d.eps_p,
+                newton_residual: d.residual,
+            })
+            .collect(),
         profile: settings.time_scaling.to_string(),
         within_limits: check.first_violation().is_none(),
         first_violation: check.first_violation().map(|v| describe_violation(task, v)),
@@ -591,6 +629,29 @@ fn runs_table(task: &Task, runs: &[RunJson]) -> String {
     for run in runs {
         if let Some(violation) = &run.first_violation {
             text += &format!("N = {}, {}: {violation}\n", run.steps, run.mode);
+        }
+        if let (Some(first), Some(last)) = (run.degraded_steps.first(), run.degraded_steps.last()) {
+            let lowest = run
+                .degraded_steps
+                .iter()
+                .min_by(|a, b| a.sigma_min.total_cmp(&b.sigma_min))
+                .unwrap_or(first);
+            text += &format!(
+                "N = {}, {}: {} degraded steps near a singularity (damped, slowed; t = {:.3} .. \
+                 {:.3} s, {} steps in all, t_f {:.3} s): lowest sigma_min {:.2e} ({}), eps_p \
+                 max {} mm on them, {} mm elsewhere\n",
+                run.steps,
+                run.mode,
+                run.degraded_steps.len(),
+                first.t,
+                last.t,
+                run.steps_taken,
+                run.duration_s,
+                lowest.sigma_min,
+                lowest.arm,
+                figure(run.eps_p_max_degraded_m.unwrap_or(0.0) * 1e3),
+                figure(run.eps_p_max_regular_m * 1e3),
+            );
         }
     }
     text

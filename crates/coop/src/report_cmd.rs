@@ -96,7 +96,16 @@ pub(crate) struct Series {
 
 fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
     let m = task.system.len();
-    let stride = n.div_ceil(POINTS_PER_CURVE).max(1);
+    // A plan slowed near a singularity (`singularity = "damped"`) takes more than N steps:
+    // learn how many first (a plan takes milliseconds), so that the curves, the snapshots and
+    // the animation cover all of it. A failure shows in the run below.
+    let total = match task.settings.damping {
+        Some(_) => plan_checked(task, &task.settings(n, mode), ())
+            .0
+            .map_or(n, |s| s.steps_taken),
+        None => n,
+    };
+    let stride = total.div_ceil(POINTS_PER_CURVE).max(1);
     let mut series = Series {
         label: format!("{mode}, N = {n}"),
         mode,
@@ -112,11 +121,11 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
         violation: None,
     };
     let snapshot_steps: Vec<usize> = (0..SNAPSHOTS)
-        .map(|i| (i * n + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
+        .map(|i| (i * total + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
         .collect();
-    let frames = ANIMATION_FRAMES.min(n + 1);
+    let frames = ANIMATION_FRAMES.min(total + 1);
     let frame_steps: Vec<usize> = (0..frames)
-        .map(|i| (i * n + (frames - 1) / 2) / (frames - 1).max(1))
+        .map(|i| (i * total + (frames - 1) / 2) / (frames - 1).max(1))
         .collect();
     let mut next_frame = 0;
     // Each bin of `stride` instants keeps its largest errors and its last state.
@@ -143,7 +152,7 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
         }
         bin_p = bin_p.max(step.metrics.eps_p * 1e3);
         bin_o = bin_o.max(step.metrics.eps_o.to_degrees());
-        if step.step.is_multiple_of(stride) || step.step == n {
+        if step.step.is_multiple_of(stride) || step.step == total {
             series.t.push(step.t);
             series.eps_p_mm.push(bin_p.max(FLOOR));
             series.eps_o_deg.push(bin_o.max(FLOOR));

@@ -39,7 +39,7 @@ use coop_kinematics::{
     arm_from_dh_toml_str, arm_from_urdf_str, clip_long_lines, load_robot, robots,
 };
 use coop_planner::{
-    InitialConfiguration, MAX_NEWTON_ITERATIONS, MAX_STEPS, Mode, Motion, PlannerSettings,
+    Damping, InitialConfiguration, MAX_NEWTON_ITERATIONS, MAX_STEPS, Mode, Motion, PlannerSettings,
 };
 use coop_se3::{
     Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3, rotation_from_matrix3,
@@ -398,6 +398,10 @@ struct PlannerSection {
     metric_pairs: Option<String>,
     reinit_every: Option<i64>,
     null_space_gain: Option<f64>,
+    singularity: Option<String>,
+    damping_onset: Option<f64>,
+    damping_max: Option<f64>,
+    damping_min_scale: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -942,6 +946,54 @@ fn planner_settings(planner: &PlannerSection, duration: f64) -> Result<PlannerSe
     }
     if let Some(v) = positive("planner.null_space_gain", planner.null_space_gain, true)? {
         settings.null_space_gain = v;
+    }
+    // Singularity robustness: "stop" (the paper's, the default) or "damped".
+    let damped = match planner.singularity.as_deref() {
+        None | Some("stop") => false,
+        Some("damped") => true,
+        Some(other) => {
+            return Err(field_error(
+                "planner.singularity",
+                None,
+                format!("unknown value `{other}`: give \"stop\" (the default) or \"damped\""),
+            ));
+        }
+    };
+    let damping_fields = [
+        ("planner.damping_onset", planner.damping_onset),
+        ("planner.damping_max", planner.damping_max),
+        ("planner.damping_min_scale", planner.damping_min_scale),
+    ];
+    if !damped && let Some((field, _)) = damping_fields.iter().find(|(_, v)| v.is_some()) {
+        return Err(field_error(
+            *field,
+            None,
+            "applies with `singularity = \"damped\"` only; add it or remove this key",
+        ));
+    }
+    if damped {
+        let mut damping = Damping::default();
+        if let Some(v) = positive("planner.damping_onset", planner.damping_onset, false)? {
+            damping.onset = v;
+        }
+        if let Some(v) = positive("planner.damping_max", planner.damping_max, false)? {
+            damping.max = v;
+        }
+        if let Some(v) = positive(
+            "planner.damping_min_scale",
+            planner.damping_min_scale,
+            false,
+        )? {
+            if v > 1.0 {
+                return Err(field_error(
+                    "planner.damping_min_scale",
+                    None,
+                    format!("must be at most 1 (a fraction of a step), got {v}"),
+                ));
+            }
+            damping.min_scale = v;
+        }
+        settings.damping = Some(damping);
     }
     if let Some(v) = positive("planner.sigma_tolerance", planner.sigma_tolerance, true)? {
         if v >= 1.0 {

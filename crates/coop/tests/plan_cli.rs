@@ -37,6 +37,10 @@ fn runs(task: &str, extra: &[&str]) -> Vec<Run> {
         "within_limits",
         "first_violation",
         "peak_speed_ratio",
+        "steps_taken",
+        "degraded_steps",
+        "eps_p_max_regular_m",
+        "eps_p_max_degraded_m",
         "elapsed_s",
     ];
     value["runs"]
@@ -51,6 +55,11 @@ fn runs(task: &str, extra: &[&str]) -> Vec<Run> {
             expected.sort_unstable();
             assert_eq!(found, expected, "{r}");
             assert!(r["elapsed_s"].as_f64().unwrap() >= 0.0);
+            // Without `singularity = "damped"` no step is degraded and N steps are taken.
+            assert_eq!(r["degraded_steps"].as_array().unwrap().len(), 0);
+            assert!(r["eps_p_max_degraded_m"].is_null());
+            assert_eq!(r["steps_taken"], r["steps"]);
+            assert_eq!(r["eps_p_max_regular_m"], r["eps_p_max_m"]);
             assert!(r["eps_p_final_m"].as_f64().unwrap() <= r["eps_p_max_m"].as_f64().unwrap());
             Run {
                 steps: r["steps"].as_u64().unwrap() as usize,

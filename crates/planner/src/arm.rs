@@ -67,14 +67,47 @@ impl Solver {
     /// Joint rates for the base-axes twist `rhs`; for a redundant arm plus `z()` projected
     /// onto the null space of `J` (a motion of the joints that leaves the tool where it is, to
     /// first order). `z` is only called for a redundant arm.
+    ///
+    /// With `lambda2 = lambda^2 > 0`, the damped least-squares rates instead (Nakamura and
+    /// Hanafusa 1986, "Inverse kinematic solutions with singularity robustness for robot
+    /// manipulator control", J. Dyn. Sys. Meas. Control 108(3); Wampler 1986):
+    /// `dq = J^T (J J^T + lambda^2 I)^-1 rhs`, which minimises
+    /// `|J dq - rhs|^2 + lambda^2 |dq|^2`, exists at a singular `J` and keeps `|dq|` below
+    /// `|rhs| / (2 lambda)` in the directions the arm is losing.
     fn rates(
         &self,
         rhs: &Vector6<f64>,
         z: impl FnOnce() -> PaddedJoints,
         n: usize,
+        lambda2: f64,
     ) -> Result<Joints, Singular> {
+        let not_positive = |m: &Matrix6<f64>| Singular {
+            column: 0,
+            pivot: 0.0,
+            scale: m.amax(),
+        };
         match self {
+            Self::Square { jacobian } if lambda2 > 0.0 => {
+                // (J^T J + lambda^2 I) dq = J^T rhs: symmetric positive definite for lambda > 0.
+                let normal = jacobian.tr_mul(jacobian) + Matrix6::identity() * lambda2;
+                let dq = normal
+                    .cholesky()
+                    .ok_or_else(|| not_positive(&normal))?
+                    .solve(&jacobian.tr_mul(rhs));
+                Ok(joints(dq.as_slice()))
+            }
             Self::Square { jacobian } => Ok(joints(solve6(jacobian, rhs)?.as_slice())),
+            Self::Redundant { q_factor, r } if lambda2 > 0.0 => {
+                // J = R^T Q^T: J J^T = R^T R, J^T = Q R.
+                let normal = r.tr_mul(r) + Matrix6::identity() * lambda2;
+                let y = normal
+                    .cholesky()
+                    .ok_or_else(|| not_positive(&normal))?
+                    .solve(rhs);
+                let z = z();
+                let dq = q_factor * (r * y) + (z - q_factor * (q_factor.transpose() * z));
+                Ok(joints(&dq.as_slice()[..n]))
+            }
             Self::Redundant { q_factor, r } => {
                 let singular = || {
                     let diagonal = r.diagonal().map(f64::abs);
@@ -136,6 +169,8 @@ pub struct ArmStepper<'m> {
     /// Per joint: the centre of its range and `1 / r_j^2` (0 without finite limits).
     centre: PaddedJoints,
     weight: PaddedJoints,
+    /// `lambda^2` of the damped least-squares rates; 0: the exact solve of eq. (20).
+    lambda2: f64,
 }
 
 impl<'m> ArmStepper<'m> {
@@ -168,6 +203,7 @@ impl<'m> ArmStepper<'m> {
                 monitor,
                 centre,
                 weight,
+                lambda2: 0.0,
             },
             sigma,
         ))
@@ -199,6 +235,12 @@ impl<'m> ArmStepper<'m> {
     pub fn sigma_min(&mut self, tolerance: f64, threshold: f64) -> f64 {
         self.monitor
             .update(self.solver.conditioning_matrix(), tolerance, threshold)
+    }
+
+    /// The damping `lambda` (m, >= 0) of the rates from now on: 0 (the default) solves eq. (20)
+    /// exactly; above 0, damped least squares (see the crate's `PlannerSettings::damping`).
+    pub fn set_damping(&mut self, lambda: f64) {
+        self.lambda2 = lambda * lambda;
     }
 
     /// How the `sigma_min` values so far were obtained (see [`ConditioningCounts`]).
@@ -266,7 +308,7 @@ impl<'m> ArmStepper<'m> {
     fn rate_here(&self, v_body: &Twist, gain: f64) -> Result<Joints, StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
         let z = || self.null_space_motion(&self.q, gain);
-        Ok(self.solver.rates(&rhs, z, self.q.len())?)
+        Ok(self.solver.rates(&rhs, z, self.q.len(), self.lambda2)?)
     }
 
     /// `dq/dtau` at `q`: FK and Jacobian there (in the workspace, which [`Self::advance`]
@@ -282,7 +324,7 @@ impl<'m> ArmStepper<'m> {
             let solver = Solver::at(self.model, &self.ws)?;
             let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
             let z = || self.null_space_motion(q, gain);
-            Ok::<_, StepError>(solver.rates(&rhs, z, q.len())?)
+            Ok::<_, StepError>(solver.rates(&rhs, z, q.len(), self.lambda2)?)
         })();
         if result.is_err() {
             // Leave the workspace at the stepper's own q, as if nothing had happened.
@@ -326,7 +368,7 @@ impl<'m> ArmStepper<'m> {
     pub fn step_with_null_space(&mut self, xi_body: &Twist, weight: f64) -> Result<(), StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
         let z = || self.null_space_motion(&self.q, weight);
-        let mut q = self.solver.rates(&rhs, z, self.q.len())?;
+        let mut q = self.solver.rates(&rhs, z, self.q.len(), self.lambda2)?;
         for (q, q0) in q.iter_mut().zip(&self.q) {
             *q += q0;
         }
@@ -513,6 +555,72 @@ mod tests {
         a.step(&Twist::zero()).unwrap();
         b.step_with_null_space(&Twist::zero(), 0.5).unwrap();
         assert_eq!(a.q(), b.q());
+    }
+
+    #[test]
+    fn damped_rates_exist_at_a_singularity_and_stay_bounded() {
+        // RX-90L straight up: elbow stretched and wrist axes aligned, J singular.
+        for model in [robots::rx90l(), seven_joints()] {
+            let q0: Vec<f64> = if model.dof() == 6 {
+                vec![0.0; 6]
+            } else {
+                // Nearly stretched (joint 4 at its limit nearest 0): at the elbow singularity.
+                vec![0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0]
+            };
+            let (mut arm, _) = ArmStepper::new(&model, &q0).unwrap();
+            let xi = Twist::new(
+                Vector3::new(1e-3, 2e-3, -1e-3),
+                Vector3::new(0.0, 1e-3, 0.0),
+            );
+            let lambda = 0.02;
+            arm.set_damping(lambda);
+            arm.step(&xi).unwrap();
+            let dq: f64 = arm
+                .q()
+                .iter()
+                .zip(&q0)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            // |J^T (J J^T + l^2)^-1| <= 1 / (2 l), and the twist in base axes has the same norm.
+            assert!(dq <= xi.norm() / (2.0 * lambda) * (1.0 + 1e-12), "{dq}");
+            assert!(dq > 0.0);
+        }
+        // Far from a singularity a small damping changes the step by O(lambda^2 / sigma^2).
+        let model = robots::rx90l();
+        let q0 = [0.1, 0.5, 1.2, 0.2, 0.6, -0.3];
+        let xi = Twist::new(
+            Vector3::new(2e-4, -1e-4, 3e-4),
+            Vector3::new(5e-4, 0.0, -4e-4),
+        );
+        let (mut exact, sigma) = ArmStepper::new(&model, &q0).unwrap();
+        let (mut damped, _) = ArmStepper::new(&model, &q0).unwrap();
+        damped.set_damping(1e-3);
+        exact.step(&xi).unwrap();
+        damped.step(&xi).unwrap();
+        let gap: f64 = exact
+            .q()
+            .iter()
+            .zip(damped.q())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let size: f64 = exact
+            .q()
+            .iter()
+            .zip(&q0)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            gap <= 2.0 * size * (1e-3 / sigma).powi(2),
+            "{gap} vs {size}"
+        );
+        assert!(gap > 0.0);
+        // Damping 0 is the exact solve again.
+        damped.set_damping(0.0);
+        let (mut again, _) = ArmStepper::new(&model, damped.q()).unwrap();
+        damped.step(&xi).unwrap();
+        again.step(&xi).unwrap();
+        assert_eq!(damped.q(), again.q());
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! The differential master/slave planner of Sec. 3.3 of the paper, for any number m >= 2 of
-//! 6-joint arms, with the drift the paper complains about removed.
+//! arms of 6 to 8 joints, with the drift the paper complains about removed.
 //!
 //! Step 0 solves each arm's initial configuration by IK (the branch chosen per arm); Step 1
 //! decomposes the motion by eq. (12) ([`Motion`]); the motion is cut into N elementary segments;
@@ -22,7 +22,10 @@
 //! Beyond the paper: [`TimeScaling`] profiles for `tau(t)`, a joint-limit check of the
 //! time-parameterised plan and the fastest `t_f` under the limits ([`LimitCheck`]), periodic
 //! re-initialisation by IK (`PlannerSettings::reinit_every`), the smallest N for an eps_p target
-//! ([`smallest_steps_for_eps_p`]), and the per-arm step on its own ([`ArmStepper`]).
+//! ([`smallest_steps_for_eps_p`]), redundant arms (least-norm rates with a null-space term away
+//! from the joint limits, `PlannerSettings::null_space_gain`), singularity robustness (damped
+//! least squares with the motion slowed for all arms together, [`Damping`]), and the per-arm
+//! step on its own ([`ArmStepper`]).
 //!
 //! The planner streams: [`plan`] calls a [`StepVisitor`] once per instant with a view of the
 //! state, so N = 10^6 needs no memory for the path; [`PlanCollector`] is the visitor that keeps it.
@@ -258,6 +261,68 @@ pub struct PlannerSettings {
     /// six-joint arms. In Newton mode the term rides on each instant's first iteration; the later
     /// ones only correct the pose.
     pub null_space_gain: f64,
+    /// Singularity robustness ([`Damping`]); `None` (the default, the paper's behaviour): an arm
+    /// whose `sigma_min` falls below `min_sigma` stops the plan with [`PlanError::Singular`].
+    pub damping: Option<Damping>,
+}
+
+/// Singularity robustness (beyond the paper): near a singular configuration, damped least
+/// squares for the arm, and the object's motion slowed for every arm together.
+///
+/// At each step, an arm whose `sigma_min` is below `onset` moves by the damped least-squares
+/// rates with `lambda^2 = max^2 (1 - (sigma_min / onset)^2)` (0 at the onset, `max^2` at a
+/// singular configuration: the damping grows only near a singularity; Chiaverini, Egeland and
+/// Kanestrom 1991, "Achieving user-defined accuracy with damped least-squares inverse
+/// kinematics", ICAR), and the step covers only the fraction
+/// `clamp(lowest sigma_min / onset, min_scale, 1)` of its segment of the path, for all arms:
+/// every arm's target stays on the same rigid motion of the object, so the grasp is kept while
+/// the path is slowed (time runs on at `t_f / N` per step, so a slowed plan ends after `t_f`
+/// and has more than N steps). Each such step is a [`DegradedStep`] of the [`RunSummary`]; in
+/// Newton mode an iteration count reaching `newton_max_iterations` there is reported, not an
+/// error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Damping {
+    /// `sigma_0` (m): damping and slowing start below it.
+    pub onset: f64,
+    /// `lambda_max` (m): the damping at a singular configuration.
+    pub max: f64,
+    /// The smallest fraction of a segment one step covers, in `(0, 1]`.
+    pub min_scale: f64,
+}
+
+impl Default for Damping {
+    /// `onset = 0.02`, `max = 0.02`, `min_scale = 0.1`: on an RX-90L's wrist (`sigma_min` about
+    /// `0.42 |q5|`) damping starts within 2.7 deg of `q5 = 0`, and joint rates in the lost
+    /// direction stay below `|xi| / (2 max) = 25 |xi|` per step.
+    fn default() -> Self {
+        Self {
+            onset: 0.02,
+            max: 0.02,
+            min_scale: 0.1,
+        }
+    }
+}
+
+/// One step taken near a singularity ([`Damping`]): where, how damped and slowed, and the
+/// errors it left.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DegradedStep {
+    /// The instant the step reached (1..).
+    pub step: usize,
+    /// Its time (s).
+    pub t: f64,
+    /// The arm with the smallest `sigma_min` at the step's start (position in the system).
+    pub arm: usize,
+    /// That `sigma_min` (m).
+    pub sigma_min: f64,
+    /// That arm's damping `lambda` (m).
+    pub lambda: f64,
+    /// The fraction of the segment the step covered.
+    pub scale: f64,
+    /// `eps_p` at the instant reached (m).
+    pub eps_p: f64,
+    /// Newton mode: the largest pose residual left over the arms (0 in the other modes).
+    pub residual: f64,
 }
 
 impl Default for PlannerSettings {
@@ -276,6 +341,7 @@ impl Default for PlannerSettings {
             reinit_every: None,
             time_scaling: TimeScaling::Linear,
             null_space_gain: 10.0,
+            damping: None,
         }
     }
 }
@@ -413,6 +479,8 @@ pub struct StepView<'a> {
     /// Newton iterations used to reach this instant (the largest over the arms; 1 for the
     /// closed-loop mode, 0 for open-loop and at step 0).
     pub iterations: usize,
+    /// The step that reached this instant was damped and slowed ([`Damping`]).
+    pub degraded: bool,
 }
 
 /// Receives every instant of a plan.
@@ -458,6 +526,15 @@ pub struct RunSummary {
     /// How the per-step `sigma_min` values were obtained, over all arms (the summary's exact
     /// SVDs above not counted).
     pub conditioning: ConditioningCounts,
+    /// The steps taken near a singularity, in order (empty without [`Damping`]).
+    pub degraded: Vec<DegradedStep>,
+    /// The largest `eps_p` over the instants not reached by a degraded step (m): the figure
+    /// the mode is held to; `metrics.eps_p.max` includes the degraded steps.
+    pub eps_p_max_regular: f64,
+    /// The number of steps taken (N, or more when [`Damping`] slowed the motion).
+    pub steps_taken: usize,
+    /// The time of the last instant (s): `t_f`, or later when the motion was slowed.
+    pub duration: f64,
 }
 
 /// One stored instant of a [`Plan`].
@@ -567,6 +644,35 @@ fn check_settings(settings: &PlannerSettings) -> Result<(), PlanError> {
         if !(value.is_finite() && value >= 0.0) {
             return Err(PlanError::Settings(format!(
                 "{name} must be a finite number >= 0, got {value}"
+            )));
+        }
+    }
+    if let Some(d) = &settings.damping {
+        if !(d.onset.is_finite() && d.onset > settings.min_sigma) {
+            return Err(PlanError::Settings(format!(
+                "damping onset must be a finite number above min_sigma ({}), got {}",
+                settings.min_sigma, d.onset
+            )));
+        }
+        if !(d.max.is_finite() && d.max > 0.0) {
+            return Err(PlanError::Settings(format!(
+                "damping max must be a positive finite number, got {}",
+                d.max
+            )));
+        }
+        if !(d.min_scale > 0.0 && d.min_scale <= 1.0) {
+            return Err(PlanError::Settings(format!(
+                "damping min_scale must be in (0, 1], got {}",
+                d.min_scale
+            )));
+        }
+        if settings.steps as f64 / d.min_scale > MAX_STEPS as f64 {
+            return Err(PlanError::Settings(format!(
+                "N = {} slowed down to min_scale = {} could take {} steps, above the limit of \
+                 {MAX_STEPS}",
+                settings.steps,
+                d.min_scale,
+                (settings.steps as f64 / d.min_scale).ceil()
             )));
         }
     }
@@ -830,14 +936,54 @@ pub fn plan(
         metrics,
         sigma_min: &sigma_min,
         iterations: 0,
+        degraded: false,
     });
 
-    for k in 0..n {
-        let u_next = (k + 1) as f64 / n as f64;
-        let tau_next = if k + 1 == n {
+    // Progress along the path, in segments: k after k full steps; a slowed step adds less
+    // (`Damping`). Whole numbers stay exact in f64, so an undamped plan computes the same
+    // instants as `tau_k = s(k / N)`.
+    let mut progress = 0.0f64;
+    let mut tau = 0.0f64;
+    let mut k = 0usize;
+    let mut degraded_steps = Vec::new();
+    let mut eps_p_max_regular = metrics.eps_p;
+    while progress < n as f64 {
+        // Every arm's conditioning at the step's start (the steppers hold FK and the Jacobian
+        // at q[i], from instant 0 or the step before): a singular arm stops the plan, unless
+        // damping is on, which then slows the step for all.
+        let mut weakest = (f64::INFINITY, 0);
+        for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
+            sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, settings.min_sigma);
+            if sigma_min[i] < lowest[i].0 {
+                lowest[i] = (sigma_min[i], q[i].clone());
+            }
+            // NaN must fail the test too.
+            if sigma_min[i].is_nan()
+                || (settings.damping.is_none() && sigma_min[i] < settings.min_sigma)
+            {
+                return Err(PlanError::Singular {
+                    arm: arm.name.clone(),
+                    step: k,
+                    sigma_min: sigma_min[i],
+                    threshold: settings.min_sigma,
+                });
+            }
+            if sigma_min[i] < weakest.0 {
+                weakest = (sigma_min[i], i);
+            }
+        }
+        let damping = settings.damping.filter(|d| weakest.0 < d.onset);
+        let degraded = damping.is_some();
+        let scale = damping.map_or(1.0, |d| (weakest.0 / d.onset).clamp(d.min_scale, 1.0));
+        progress = if degraded {
+            (progress + scale).min(n as f64)
+        } else {
+            (progress + 1.0).min(n as f64)
+        };
+        let tau_next = if progress >= n as f64 {
             1.0
         } else {
-            settings.time_scaling.tau(u_next)
+            settings.time_scaling.tau(progress / n as f64)
         };
         let next = motion.world_from_master_grasp(tau_next);
         // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi).
@@ -848,11 +994,6 @@ pub fn plan(
         };
         // The RK modes integrate dq/dtau = J^-1 V_tool(tau) over [tau_k, tau_k+1]: the master
         // grasp frame's velocity at the start, middle and end of the segment.
-        let tau = if k == 0 {
-            0.0
-        } else {
-            settings.time_scaling.tau(k as f64 / n as f64)
-        };
         let h = tau_next - tau;
         let velocities = match settings.mode {
             Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => [
@@ -863,6 +1004,7 @@ pub fn plan(
             _ => [Twist::zero(); 3],
         };
         let mut step_iterations = 0;
+        let mut residual_left = 0.0f64;
         for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
             let singular = |sigma: f64| PlanError::Singular {
                 arm: arm.name.clone(),
@@ -874,14 +1016,10 @@ pub fn plan(
                 StepError::Singular(s) => singular(s.pivot),
                 other => PlanError::Settings(format!("arm `{}`: {other}", arm.name)),
             };
-            // The stepper holds FK and the Jacobian at q[i]: from instant 0 or the step before.
-            sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, settings.min_sigma);
-            if sigma_min[i] < lowest[i].0 {
-                lowest[i] = (sigma_min[i], q[i].clone());
-            }
-            // NaN must fail the test too.
-            if sigma_min[i].is_nan() || sigma_min[i] < settings.min_sigma {
-                return Err(singular(sigma_min[i]));
+            // Damped least squares for the arms below the onset, lambda^2 = max^2 (1 - s^2).
+            if let Some(d) = &settings.damping {
+                let ratio = (sigma_min[i] / d.onset).min(1.0);
+                stepper.set_damping(d.max * (1.0 - ratio * ratio).sqrt());
             }
             // The null-space motion of a redundant arm over this segment (per unit of tau).
             let gain = settings.null_space_gain;
@@ -919,6 +1057,11 @@ pub fn plan(
                                 break;
                             }
                             if used >= settings.newton_max_iterations {
+                                if degraded {
+                                    // Reported with the degraded step, not an error.
+                                    residual_left = residual_left.max(xi.norm());
+                                    break;
+                                }
                                 return Err(PlanError::NotConverged {
                                     arm: arm.name.clone(),
                                     step: k + 1,
@@ -938,7 +1081,7 @@ pub fn plan(
             };
             step_iterations = step_iterations.max(used);
             if let Some(every) = reinit_every
-                && (k + 1) % every == 0
+                && (k + 1).is_multiple_of(every)
             {
                 let target = system.desired_base_from_tool(i, &next);
                 let fail = |reason: String| PlanError::ReinitFailed {
@@ -973,11 +1116,33 @@ pub fn plan(
         }
         max_iterations = max_iterations.max(step_iterations);
         desired = next;
+        tau = tau_next;
+        k += 1;
+        // Time runs on at t_f / N per step: a slowed plan ends after t_f.
+        let t = k as f64 / n as f64 * settings.duration;
         let metrics = table.step_metrics(&world_from_tool, &desired);
         summary.push(&metrics);
+        if let Some(d) = damping {
+            let ratio = (weakest.0 / d.onset).min(1.0);
+            degraded_steps.push(DegradedStep {
+                step: k,
+                t,
+                arm: weakest.1,
+                sigma_min: weakest.0,
+                lambda: d.max * (1.0 - ratio * ratio).sqrt(),
+                scale,
+                eps_p: metrics.eps_p,
+                residual: residual_left,
+            });
+        } else if !eps_p_max_regular.is_nan()
+            && (metrics.eps_p.is_nan() || metrics.eps_p > eps_p_max_regular)
+        {
+            // A NaN stays (f64::max would drop it).
+            eps_p_max_regular = metrics.eps_p;
+        }
         visitor.visit(&StepView {
-            step: k + 1,
-            t: u_next * settings.duration,
+            step: k,
+            t,
             tau: tau_next,
             q: &q,
             world_from_tool: &world_from_tool,
@@ -985,6 +1150,7 @@ pub fn plan(
             metrics,
             sigma_min: &sigma_min,
             iterations: step_iterations,
+            degraded,
         });
     }
     let mut summary_sigma = Vec::with_capacity(m);
@@ -1006,5 +1172,9 @@ pub fn plan(
         final_world_from_master_grasp: system
             .implied_world_from_master_grasp(master, &world_from_tool[master]),
         initial_q,
+        degraded: degraded_steps,
+        eps_p_max_regular,
+        steps_taken: k,
+        duration: k as f64 / n as f64 * settings.duration,
     })
 }
