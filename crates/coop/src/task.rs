@@ -165,8 +165,8 @@ pub enum RobotFiles {
     /// From disk, relative to the task file's directory.
     Disk,
     /// From the robot files embedded in the binary (`rx90l.toml`, `rx90l.urdf`, `puma560.toml`,
-    /// `puma560.urdf` of the repository's `robots/`), matched by file name: for the embedded
-    /// paper example, so that it runs from any directory.
+    /// `puma560.urdf`, `panda.urdf` of the repository's `robots/`), matched by file name: for the
+    /// embedded paper example, so that it runs from any directory.
     Embedded,
 }
 
@@ -1059,6 +1059,7 @@ fn embedded_robot(path: &Path) -> Option<&'static str> {
         "rx90l.urdf" => Some(robots::RX90L_URDF),
         "puma560.toml" => Some(robots::PUMA560_TOML),
         "puma560.urdf" => Some(robots::PUMA560_URDF),
+        "panda.urdf" => Some(robots::PANDA_URDF),
         _ => None,
     }
 }
@@ -1100,7 +1101,7 @@ fn load_arm(
                 return Err(with_path(RobotFileError {
                     path: PathBuf::new(),
                     kind: RobotFileErrorKind::Io(
-                        "not one of the robot files embedded in coop (rx90l.toml, rx90l.urdf, puma560.toml, puma560.urdf)"
+                        "not one of the robot files embedded in coop (rx90l.toml, rx90l.urdf, puma560.toml, puma560.urdf, panda.urdf)"
                             .into(),
                     ),
                 }));
