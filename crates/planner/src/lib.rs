@@ -456,11 +456,11 @@ pub enum PlanError {
 /// The state at one instant, handed to a [`StepVisitor`].
 #[derive(Clone, Copy, Debug)]
 pub struct StepView<'a> {
-    /// Instant index k, 0..=N.
+    /// Instant index k, 0..=N (beyond N when [`Damping`] slowed the motion).
     pub step: usize,
-    /// Time `t = tau t_f` (s).
+    /// Time `t = k t_f / N` (s): instants are evenly spaced in time.
     pub t: f64,
-    /// Normalised time `tau = k / N`.
+    /// Normalised path parameter `tau` (`k / N` under the linear profile without damping).
     pub tau: f64,
     /// Every arm's configuration.
     pub q: &'a [Joints],
@@ -866,10 +866,11 @@ fn reinitialised(
     }
 }
 
-/// Plans the motion: Steps 0-5 of Sec. 3.3, calling `visitor` at every instant 0..=N.
+/// Plans the motion: Steps 0-5 of Sec. 3.3, calling `visitor` at every instant 0..=N (more
+/// when [`Damping`] slows the motion near a singularity: `RunSummary::steps_taken`).
 ///
-/// Every arm needs 6 to [`MAX_JOINTS`] joints. Errors are typed and name the arm, the step and the figure; no
-/// NaN reaches the visitor.
+/// Every arm needs 6 to [`MAX_JOINTS`] joints. Errors are typed and name the arm, the step and
+/// the figure; no NaN reaches the visitor.
 pub fn plan(
     system: &CooperativeSystem,
     motion: &Motion,
