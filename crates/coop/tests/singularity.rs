@@ -141,4 +141,24 @@ fn the_cli_reports_the_degraded_steps() {
         "newton",
     ]));
     assert!(text.contains("degraded steps near a singularity"), "{text}");
+    // The report covers the whole slowed plan: its last frame is the plan's last instant.
+    let dir = scratch("singularity-report");
+    stdout(&coop(&[
+        "report",
+        "tasks/wrist-singularity.toml",
+        "--steps",
+        "400",
+        "--mode",
+        "newton",
+        "--out",
+        dir.to_str().unwrap(),
+    ]));
+    let scene = scene(&std::fs::read_to_string(dir.join("report.html")).unwrap());
+    let frames = scene["frames"].as_array().unwrap();
+    let last = frames.last().unwrap()["t"].as_f64().unwrap();
+    assert_eq!(last, run["duration_s"].as_f64().unwrap());
+    let fig6 = texts(&std::fs::read_to_string(dir.join("fig6-snapshots.svg")).unwrap());
+    let times: Vec<&String> = fig6.iter().filter(|t| t.ends_with(" s")).collect();
+    assert_eq!(times.len(), 13);
+    assert_eq!(times[12], &format!("{last:.2} s"));
 }
