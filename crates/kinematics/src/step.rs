@@ -369,6 +369,37 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_general_columns_are_the_base_aligned_jacobian_for_any_number_of_joints() {
+        use crate::{Frame, robots};
+        let cases: [(ArmModel, Vec<f64>); 3] = [
+            (robots::rx90l(), vec![0.1, 0.5, 1.2, 0.2, 0.6, -0.3]),
+            (robots::puma560(), vec![0.3, -0.4, 0.2, 1.0, 0.7, -1.1]),
+            (robots::panda(), vec![0.1, -0.6, 0.2, -2.2, 0.1, 1.7, 0.8]),
+        ];
+        for (model, q) in cases {
+            let mut ws = ArmWorkspace::new(&model);
+            model.jacobian(&mut ws, &q, Frame::BaseAligned).unwrap();
+            let reference = ws.jacobian().clone();
+            model.forward_kinematics(&mut ws, &q).unwrap();
+            let mut columns = vec![0.0; 6 * model.dof()];
+            model
+                .base_aligned_jacobian_columns_into(&ws, &mut columns)
+                .unwrap();
+            for (a, b) in columns.iter().zip(reference.as_slice()) {
+                assert!((a - b).abs() < 1e-14, "{}: {a} vs {b}", model.name());
+            }
+            if model.dof() == 6 {
+                let six = model.base_aligned_jacobian6(&ws).unwrap();
+                assert_eq!(six.as_slice(), &columns[..]);
+            }
+            assert!(matches!(
+                model.base_aligned_jacobian_columns_into(&ws, &mut columns[1..]),
+                Err(StepError::JointVector(JointVectorError::WrongLength { .. }))
+            ));
+        }
+    }
+
+    #[test]
     fn solve6_reports_a_singular_matrix() {
         let mut a = Matrix6::identity();
         a[(3, 3)] = 0.0;
