@@ -72,6 +72,8 @@ pub(crate) struct Frame {
     pub eps_o_deg: f64,
     pub q: Vec<Joints>,
     pub desired_world_from_master_grasp: Isometry3<f64>,
+    /// Reached by a step damped and slowed near a singularity.
+    pub degraded: bool,
 }
 
 /// What one run left for the figures.
@@ -148,6 +150,7 @@ fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
                 eps_o_deg: step.metrics.eps_o.to_degrees(),
                 q: step.q.to_vec(),
                 desired_world_from_master_grasp: *step.desired_world_from_master_grasp,
+                degraded: step.degraded,
             });
         }
         bin_p = bin_p.max(step.metrics.eps_p * 1e3);

@@ -60,6 +60,9 @@ struct SceneFrame {
     /// The object box's pose (x, y, z, qx, qy, qz, qw); absent without an `[object] size`.
     #[serde(skip_serializing_if = "Option::is_none")]
     object: Option<[f64; 7]>,
+    /// Reached by a degraded step (damped and slowed near a singularity); absent otherwise.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    degraded: bool,
 }
 
 #[derive(Serialize)]
@@ -108,6 +111,7 @@ fn scene<'a>(task: &'a Task, run: &'a Series) -> anyhow::Result<Scene<'a>> {
             object: object
                 .as_ref()
                 .map(|(offset, _)| pose7(&(f.desired_world_from_master_grasp * offset))),
+            degraded: f.degraded,
         });
     }
     Ok(Scene {

@@ -139,7 +139,8 @@ function show(index) {
   }
   readout.textContent =
     `t = ${f.t.toFixed(3)} s   eps_p = ${f.eps_p_mm.toExponential(3)} mm   ` +
-    `eps_o = ${f.eps_o_deg.toExponential(3)} deg`;
+    `eps_o = ${f.eps_o_deg.toExponential(3)} deg` +
+    (f.degraded ? '   near a singularity: damped, slowed' : '');
 }
 
 // Playback: the plan's t_f takes max(t_f, 4 s) of wall time, looping; the slider and the
