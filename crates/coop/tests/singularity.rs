@@ -158,7 +158,11 @@ fn the_cli_reports_the_degraded_steps() {
     let last = frames.last().unwrap()["t"].as_f64().unwrap();
     // Frames reached by degraded steps say so (the page's readout shows it).
     let marked = frames.iter().filter(|f| f["degraded"] == true).count();
-    assert!(marked > 0 && marked < frames.len(), "{marked} of {}", frames.len());
+    assert!(
+        marked > 0 && marked < frames.len(),
+        "{marked} of {}",
+        frames.len()
+    );
     assert_eq!(last, run["duration_s"].as_f64().unwrap());
     let fig6 = texts(&std::fs::read_to_string(dir.join("fig6-snapshots.svg")).unwrap());
     let times: Vec<&String> = fig6.iter().filter(|t| t.ends_with(" s")).collect();
