@@ -110,6 +110,16 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
             .filter_map(|j| j.speed_ratio())
             .fold(0.0, f64::max);
         assert!(peak < 0.2, "peak joint speed {peak} of its limit");
+        // The slowing is gradual and the plan ends on a whole segment, so the joint
+        // accelerations (by differences) stay small too: below 1.5 rad/s^2 on every joint
+        // (about 0.9 rad/s^2 at most here; a last step on a fraction of a segment gave 32).
+        let accel = check
+            .joints()
+            .iter()
+            .flatten()
+            .map(|j| j.peak_acceleration)
+            .fold(0.0, f64::max);
+        assert!(accel < 1.5, "peak joint acceleration {accel} rad/s^2");
     }
 }
 

@@ -979,7 +979,17 @@ pub fn plan(
         progress = if degraded {
             (progress + scale).min(n as f64)
         } else {
-            (progress + 1.0).min(n as f64)
+            // A full segment; after slowed steps the rest of the path is shared evenly among
+            // the whole steps left, so that the plan does not end on a fraction of a segment
+            // (a jump in speed). Without damping `remaining` is a whole number and this is
+            // exactly `progress + 1`.
+            let remaining = n as f64 - progress;
+            let steps_left = remaining.ceil();
+            if steps_left <= 1.0 {
+                n as f64
+            } else {
+                progress + remaining / steps_left
+            }
         };
         let tau_next = if progress >= n as f64 {
             1.0
