@@ -19,8 +19,9 @@
 //! does: 200 segments of 0.3 mm and 0.04 deg (the paper example's segments at N = 1000) one
 //! way, then 200 back, and so on; the iterations take the arms in turn.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use coop_bench::fixtures;
 use coop_kinematics::{ArmModel, robots};
@@ -137,15 +138,9 @@ fn arm_step(c: &mut Criterion) {
     }
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config(3);
     targets = arm_step
 }
 criterion_main!(benches);

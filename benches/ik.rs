@@ -12,8 +12,9 @@
 //! Every iteration takes the next of 64 seeded reachable targets (`coop_bench::ik_targets`):
 //! tool poses of well-conditioned configurations drawn inside the joint limits.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use coop_bench::ik_targets::{self, Target};
 use coop_kinematics::ik::{IkSettings, SphericalWristIk};
@@ -130,15 +131,9 @@ fn numeric(c: &mut Criterion) {
     group.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(2))
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config(2);
     targets = closed_form, numeric
 }
 criterion_main!(benches);

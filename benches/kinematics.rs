@@ -13,8 +13,9 @@
 //! Every iteration takes the next of 64 seeded configurations (`coop_bench::fixtures`), so the
 //! step starts from a fresh, well-conditioned `q` each time and never drifts into a singularity.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use coop_bench::fixtures;
 use coop_kinematics::{ArmModel, ArmWorkspace, Frame, robots};
@@ -257,15 +258,9 @@ fn solve(c: &mut Criterion) {
     group.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config(3);
     targets = forward_kinematics, fk_jacobian, step, solve
 }
 criterion_main!(benches);

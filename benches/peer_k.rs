@@ -12,8 +12,9 @@
 //! coop's step solves with the body Jacobian. Both are one FK, one 6 x 6 Jacobian and one 6 x 6
 //! solve, which is the work compared.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use coop_bench::fixtures;
 use coop_kinematics::{ArmModel, ArmWorkspace, ChainSelection, arm_from_urdf_str, robots};
@@ -120,15 +121,9 @@ fn peer_step(c: &mut Criterion) {
     group.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config(3);
     targets = peer_step
 }
 criterion_main!(benches);

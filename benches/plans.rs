@@ -7,6 +7,8 @@
 //! cargo bench -p coop-bench --bench plans
 //! ```
 
+mod common;
+
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -39,15 +41,9 @@ fn plans(c: &mut Criterion) {
     }
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(2))
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config(2);
     targets = plans
 }
 criterion_main!(benches);
