@@ -7,15 +7,12 @@
 
 mod common;
 
-use std::path::Path;
-
 use common::*;
-use coop::planner::{LimitCheck, Mode, PlanCollector, RunSummary, plan};
-use coop::task::{Task, load_task};
+use coop::planner::{LimitCheck, Mode, PlanCollector, RunSummary};
+use coop::task::Task;
 
 fn tray() -> Task {
-    load_task(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/two-pandas-tray.toml"))
-        .unwrap()
+    repo_task("two-pandas-tray")
 }
 
 /// `H(q) = 1/2 sum_j ((q_j - c_j) / r_j)^2` over both arms: 0 with every joint at the middle of
@@ -36,16 +33,7 @@ fn distance_from_the_middle(task: &Task, q: &[coop::planner::Joints]) -> f64 {
 fn run(task: &Task, mode: Mode, n: usize, gain: f64) -> (RunSummary, PlanCollector, LimitCheck) {
     let mut settings = task.settings(n, mode);
     settings.null_space_gain = gain;
-    let mut visitors = (PlanCollector::default(), LimitCheck::new(&task.system));
-    let summary = plan(
-        &task.system,
-        &task.motion,
-        &task.initial,
-        &settings,
-        &mut visitors,
-    )
-    .unwrap();
-    (summary, visitors.0, visitors.1)
+    plan_and_check(task, &settings)
 }
 
 #[test]

@@ -8,15 +8,12 @@
 
 mod common;
 
-use std::path::Path;
-
 use common::*;
-use coop::planner::{LimitCheck, Mode, PlanCollector, PlanError, plan};
-use coop::task::{Task, load_task};
+use coop::planner::{Mode, PlanError, plan};
+use coop::task::Task;
 
 fn wrist() -> Task {
-    load_task(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/wrist-singularity.toml"))
-        .unwrap()
+    repo_task("wrist-singularity")
 }
 
 #[test]
@@ -52,16 +49,8 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
     let task = wrist();
     for n in [400, 1000] {
         let settings = task.settings(n, Mode::Newton);
-        let mut visitors = (PlanCollector::default(), LimitCheck::new(&task.system));
-        let summary = plan(
-            &task.system,
-            &task.motion,
-            &task.initial,
-            &settings,
-            &mut visitors,
-        )
-        .unwrap();
-        let steps = &visitors.0.plan().steps;
+        let (summary, collector, check) = plan_and_check(&task, &settings);
+        let steps = &collector.plan().steps;
         // The acceptance figure: every instant outside the degraded steps within 1e-9 m.
         assert!(
             summary.eps_p_max_regular <= 1e-9,
@@ -97,7 +86,6 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
         let master_end = summary.final_world_from_master_grasp.translation.vector;
         let desired_end = task.motion.world_from_master_grasp(1.0).translation.vector;
         assert!((master_end - desired_end).norm() < 1e-9);
-        let check = &visitors.1;
         assert!(
             check.first_violation().is_none(),
             "{:?}",

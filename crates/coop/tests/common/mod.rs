@@ -95,3 +95,32 @@ pub fn scene(html: &str) -> serde_json::Value {
     let end = start + html[start..].find("</script>").unwrap();
     serde_json::from_str(&html[start..end]).unwrap()
 }
+
+/// `tasks/NAME.toml` of the repository, loaded by the library.
+pub fn repo_task(name: &str) -> coop::task::Task {
+    coop::task::load_task(&Path::new(REPO).join("tasks").join(format!("{name}.toml"))).unwrap()
+}
+
+/// Plans `task` with `settings` into a collector and a limit check, as `coop plan` checks it.
+pub fn plan_and_check(
+    task: &coop::task::Task,
+    settings: &coop::planner::PlannerSettings,
+) -> (
+    coop::planner::RunSummary,
+    coop::planner::PlanCollector,
+    coop::planner::LimitCheck,
+) {
+    let mut visitors = (
+        coop::planner::PlanCollector::default(),
+        coop::planner::LimitCheck::new(&task.system),
+    );
+    let summary = coop::planner::plan(
+        &task.system,
+        &task.motion,
+        &task.initial,
+        settings,
+        &mut visitors,
+    )
+    .unwrap();
+    (summary, visitors.0, visitors.1)
+}
