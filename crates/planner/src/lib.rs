@@ -946,7 +946,9 @@ pub fn plan(
     let mut progress = 0.0f64;
     let mut tau = 0.0f64;
     let mut k = 0usize;
-    let mut degraded_steps = Vec::new();
+    // Room for N degraded steps up front, so that a damped plan's loop allocates only past N
+    // of them (a slowed plan has at most N / min_scale).
+    let mut degraded_steps = Vec::with_capacity(if settings.damping.is_some() { n } else { 0 });
     let mut eps_p_max_regular = metrics.eps_p;
     while progress < n as f64 {
         // Every arm's conditioning at the step's start (the steppers hold FK and the Jacobian

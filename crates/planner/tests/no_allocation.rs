@@ -1,5 +1,7 @@
 //! The planner's step loop allocates nothing: a counting global allocator sees zero allocations
-//! across 1000 steps after warm-up, in every mode (issue: performance, point 3).
+//! across 1000 steps after warm-up, in every mode, with and without singularity damping, and a
+//! 7-joint arm's stepper (least-norm, null-space, damped and RK paths) allocates nothing either
+//! (issue: performance, point 3).
 
 #![allow(clippy::unwrap_used)]
 // tests fail loudly on purpose
@@ -9,19 +11,36 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use common::paper_system;
-use coop_planner::{InitialConfiguration, Mode, PlannerSettings, StepView, plan};
+use coop_kinematics::robots;
+use coop_planner::{
+    ArmStepper, Damping, InitialConfiguration, Mode, PlannerSettings, StepView, plan,
+};
+use coop_se3::{Twist, Vector3};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread: the test harness allocates on its own threads (printing
+    /// a finished test's result, say) while another test measures.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: a thread being torn down has no counter left, and needs none.
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 // SAFETY: forwards to the system allocator unchanged; only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -30,7 +49,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -44,24 +63,53 @@ fn a_thousand_steps_allocate_nothing_in_any_mode() {
     let (system, motion) = paper_system();
     let branch = "right-up-noflip".parse().unwrap();
     let initial = vec![InitialConfiguration::Branch(branch); 3];
-    for mode in Mode::ALL {
+    let damped = [None, Some(Damping::default())];
+    for (mode, damping) in Mode::ALL.into_iter().flat_map(|m| damped.map(|d| (m, d))) {
         let settings = PlannerSettings {
             steps: 1100,
             mode,
+            damping,
             ..PlannerSettings::default()
         };
         let (mut at_warm, mut at_end) = (0, 0);
         let mut watch = |view: &StepView<'_>| match view.step {
-            50 => at_warm = ALLOCATIONS.load(Ordering::SeqCst),
-            1050 => at_end = ALLOCATIONS.load(Ordering::SeqCst),
+            50 => at_warm = allocations(),
+            1050 => at_end = allocations(),
             _ => {}
         };
         plan(&system, &motion, &initial, &settings, &mut watch).unwrap();
         assert_eq!(
             at_end - at_warm,
             0,
-            "{mode}: {} allocations in 1000 steps",
+            "{mode}, damping {damping:?}: {} allocations in 1000 steps",
             at_end - at_warm
         );
     }
+}
+
+#[test]
+fn a_redundant_arm_steps_without_allocating() {
+    let model = robots::panda();
+    let q0 = [0.1, -0.6, 0.2, -2.2, 0.1, 1.7, 0.8];
+    let (mut arm, _) = ArmStepper::new(&model, &q0).unwrap();
+    let xi = Twist::new(
+        Vector3::new(1e-4, -2e-4, 1e-4),
+        Vector3::new(0.0, 2e-4, -1e-4),
+    );
+    let back = -xi;
+    let steps = |arm: &mut ArmStepper<'_>, count: usize| {
+        for k in 0..count {
+            let xi = if k % 2 == 0 { xi } else { back };
+            arm.set_damping(if k % 3 == 0 { 0.01 } else { 0.0 });
+            arm.sigma_min(0.02, 1e-4);
+            arm.step(&xi).unwrap();
+            arm.step_with_null_space(&xi, 0.01).unwrap();
+            arm.midpoint(&xi, &xi, 1.0, 10.0).unwrap();
+            arm.rk4(&back, &back, &back, 1.0, 10.0).unwrap();
+        }
+    };
+    steps(&mut arm, 10);
+    let before = allocations();
+    steps(&mut arm, 250);
+    assert_eq!(allocations() - before, 0);
 }
