@@ -63,7 +63,15 @@ fn a_thousand_steps_allocate_nothing_in_any_mode() {
     let (system, motion) = paper_system();
     let branch = "right-up-noflip".parse().unwrap();
     let initial = vec![InitialConfiguration::Branch(branch); 3];
-    let damped = [None, Some(Damping::default())];
+    // An onset above the paper arms' sigma_min (0.13 to 0.27), so that every step is damped and
+    // slowed: the degraded path is what this exercises.
+    let damped = [
+        None,
+        Some(Damping {
+            onset: 0.5,
+            ..Damping::default()
+        }),
+    ];
     for (mode, damping) in Mode::ALL.into_iter().flat_map(|m| damped.map(|d| (m, d))) {
         let settings = PlannerSettings {
             steps: 1100,
@@ -71,13 +79,21 @@ fn a_thousand_steps_allocate_nothing_in_any_mode() {
             damping,
             ..PlannerSettings::default()
         };
-        let (mut at_warm, mut at_end) = (0, 0);
-        let mut watch = |view: &StepView<'_>| match view.step {
-            50 => at_warm = allocations(),
-            1050 => at_end = allocations(),
-            _ => {}
+        let (mut at_warm, mut at_end, mut degraded) = (0, 0, 0);
+        let mut watch = |view: &StepView<'_>| {
+            degraded += usize::from(view.degraded);
+            match view.step {
+                50 => at_warm = allocations(),
+                1050 => at_end = allocations(),
+                _ => {}
+            }
         };
         plan(&system, &motion, &initial, &settings, &mut watch).unwrap();
+        assert_eq!(
+            degraded > 0,
+            damping.is_some(),
+            "{mode}: {degraded} degraded steps"
+        );
         assert_eq!(
             at_end - at_warm,
             0,
