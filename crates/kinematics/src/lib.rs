@@ -44,7 +44,7 @@ pub use load::{
 pub use model::{
     ArmModel, ArmModelBuilder, Joint, JointKind, JointLimits, ModelError, ModelSource,
 };
-pub use step::{Singular, StepError, solve6};
+pub use step::{Singular, StepError, solve6, solve6_spherical_wrist};
 
 /// Builds the arm model of a chain of a URDF text (`<string>` in error messages).
 pub fn arm_from_urdf_str(text: &str, chain: &ChainSelection) -> Result<ArmModel, RobotFileError> {

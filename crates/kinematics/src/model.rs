@@ -442,6 +442,9 @@ pub struct ArmModel {
     // and the tool in the last joint's frame.
     pub(crate) links: Vec<(Link, JointKind)>,
     pub(crate) last_from_tool: Link,
+    /// A spherical wrist: the wrist centre's distance from joint 4's frame origin along its
+    /// axis (see [`ArmModel::has_spherical_wrist`]).
+    pub(crate) wrist_along_axis4: Option<f64>,
 }
 
 /// A model that cannot be built.
@@ -628,7 +631,7 @@ impl ArmModelBuilder {
             .map(|j| (Link::from_isometry(&j.previous_from_joint), j.kind))
             .collect();
         let last_from_tool = Link::from_isometry(&(self.last_from_flange * self.flange_from_tool));
-        Ok(ArmModel {
+        let mut model = ArmModel {
             name: self.name,
             source_note: self.source_note,
             source: self.source,
@@ -637,7 +640,10 @@ impl ArmModelBuilder {
             flange_from_tool: self.flange_from_tool,
             links,
             last_from_tool,
-        })
+            wrist_along_axis4: None,
+        };
+        model.wrist_along_axis4 = crate::step::spherical_wrist(&model);
+        Ok(model)
     }
 }
 
@@ -708,6 +714,13 @@ impl ArmModel {
         model.flange_from_tool = flange_from_tool;
         model.last_from_tool = Link::from_isometry(&(model.last_from_flange * flange_from_tool));
         model
+    }
+
+    /// `true` for a 6-joint arm with a spherical wrist: joints 4, 5 and 6 revolute, their axes
+    /// meeting in one point (the wrist centre), to `1e-13` of the arm's size. Its differential
+    /// step then solves two 3 x 3 systems instead of one 6 x 6 ([`crate::solve6_spherical_wrist`]).
+    pub fn has_spherical_wrist(&self) -> bool {
+        self.wrist_along_axis4.is_some()
     }
 
     /// `true` when every `q[k]` is inside joint `k`'s position limits.

@@ -44,6 +44,193 @@ pub fn solve6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Result<Vector6<f64>, Singul
     solve_columns(&mut columns).map(Vector6::from)
 }
 
+/// Solves `a x = b` for the 6 x 6 base-aligned Jacobian `a` of an arm with a spherical wrist
+/// ([`ArmModel::has_spherical_wrist`]), `wrist_to_tool` the tool origin minus the wrist centre
+/// (base axes, [`ArmModel::wrist_to_tool`]): two 3 x 3 solves instead of one 6 x 6.
+///
+/// About the wrist centre `c` the Jacobian is block lower triangular, because the wrist joints
+/// do not move `c` (Siciliano, Sciavicco, Villani and Oriolo, "Robotics: Modelling, Planning
+/// and Control", Springer 2009, Sec. 3.3.1, the decoupling of arm and wrist
+/// singularities): with `r = p - c`, the velocity of `c` is `v + r x w`, the first three
+/// columns about `c` are `a_k + r x z_k`, so the arm joints solve
+/// `[a_k + r x z_k]_{k<3} x_arm = v + r x w` and the wrist joints then
+/// `[z_3 z_4 z_5] x_wrist = w - [z_0 z_1 z_2] x_arm`. `det a` is the product of the two
+/// blocks' determinants, so each block's singularity is the arm's (shoulder/elbow, wrist).
+///
+/// Each 3 x 3 block is solved by its adjugate (`x = (c_0 . b, c_1 . b, c_2 . b) / det`, `c_i`
+/// the cross products of the other two columns), whose error is of the order of the block's
+/// condition number times the rounding unit, like elimination's. A block whose determinant is
+/// below `64 eps` times the product of its column lengths (or NaN) is [`Singular`] (column 0
+/// for the arm block, 3 for the wrist; `pivot` the distance of the block's first column from
+/// the plane of the other two). The result is that of [`solve6`] to rounding; the columns 4 to
+/// 6 of `a` (whose part about `c` vanishes) are not read.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use coop_kinematics::{ArmWorkspace, robots, solve6, solve6_spherical_wrist};
+/// use nalgebra::Vector6;
+/// let model = robots::puma560();
+/// assert!(model.has_spherical_wrist());
+/// let mut ws = ArmWorkspace::new(&model);
+/// model.forward_kinematics(&mut ws, &[0.3, -0.4, 0.2, 1.0, 0.7, -1.1]).unwrap();
+/// let j = model.base_aligned_jacobian6(&ws).unwrap();
+/// let r = model.wrist_to_tool(&ws).unwrap();
+/// let b = Vector6::new(1e-3, -2e-3, 5e-4, 1e-3, 0.0, -2e-3);
+/// let x = solve6_spherical_wrist(&j, &r, &b).unwrap();
+/// assert_relative_eq!(x, solve6(&j, &b).unwrap(), epsilon = 1e-14);
+/// ```
+#[inline]
+pub fn solve6_spherical_wrist(
+    a: &Matrix6<f64>,
+    wrist_to_tool: &Vector3<f64>,
+    b: &Vector6<f64>,
+) -> Result<Vector6<f64>, Singular> {
+    let column = |k: usize| -> [f64; 6] { std::array::from_fn(|i| a[(i, k)]) };
+    let columns = [
+        column(0),
+        column(1),
+        column(2),
+        column(3),
+        column(4),
+        column(5),
+    ];
+    let r = [wrist_to_tool.x, wrist_to_tool.y, wrist_to_tool.z];
+    let rhs = [b[0], b[1], b[2], b[3], b[4], b[5]];
+    solve_wrist_columns(&columns, &r, &rhs).map(Vector6::from)
+}
+
+/// [`solve6_spherical_wrist`] on the columns of `a` (base-aligned, about the tool origin) and
+/// `b = [v; w]`, `r` the tool origin minus the wrist centre.
+#[inline(always)]
+pub(crate) fn solve_wrist_columns(
+    columns: &[[f64; 6]; 6],
+    r: &[f64; 3],
+    b: &[f64; 6],
+) -> Result<[f64; 6], Singular> {
+    let z = |k: usize| [columns[k][3], columns[k][4], columns[k][5]];
+    // The arm block about the wrist centre: a_k + r x z_k.
+    let shifted = |k: usize| {
+        add3(
+            &[columns[k][0], columns[k][1], columns[k][2]],
+            &cross(r, &z(k)),
+        )
+    };
+    let (v, w) = ([b[0], b[1], b[2]], [b[3], b[4], b[5]]);
+    let [x0, x1, x2] = solve3(
+        &[shifted(0), shifted(1), shifted(2)],
+        &add3(&v, &cross(r, &w)),
+        0,
+        columns,
+    )?;
+    let (z0, z1, z2) = (z(0), z(1), z(2));
+    let wrist_rhs: [f64; 3] =
+        std::array::from_fn(|i| w[i] - (z0[i] * x0 + z1[i] * x1 + z2[i] * x2));
+    let [x3, x4, x5] = solve3(&[z(3), z(4), z(5)], &wrist_rhs, 3, columns)?;
+    let x = [x0, x1, x2, x3, x4, x5];
+    if x.iter().all(|x| x.is_finite()) {
+        Ok(x)
+    } else {
+        Err(Singular {
+            column: 0,
+            pivot: f64::NAN,
+            scale: largest_entry(columns),
+        })
+    }
+}
+
+/// `a x = b` for a 3 x 3 `a` given by its columns, by the adjugate; `Singular` (at `column`
+/// of the whole system `whole`) below the threshold of [`solve6_spherical_wrist`].
+#[inline(always)]
+fn solve3(
+    a: &[[f64; 3]; 3],
+    b: &[f64; 3],
+    column: usize,
+    whole: &[[f64; 6]; 6],
+) -> Result<[f64; 3], Singular> {
+    let c0 = cross(&a[1], &a[2]);
+    let c1 = cross(&a[2], &a[0]);
+    let c2 = cross(&a[0], &a[1]);
+    let det = dot3(&a[0], &c0);
+    // det^2 against (64 eps)^2 |a_0|^2 |a_1|^2 |a_2|^2 (Hadamard's bound |det| <= the product
+    // of the lengths), squared to need no square root; a NaN fails the test.
+    let bound = 64.0 * f64::EPSILON;
+    let volume = dot3(&a[0], &a[0]) * dot3(&a[1], &a[1]) * dot3(&a[2], &a[2]);
+    if !(det * det > bound * bound * volume) {
+        return Err(Singular {
+            column,
+            pivot: det.abs() / dot3(&c0, &c0).sqrt(),
+            scale: largest_entry(whole),
+        });
+    }
+    let inv = 1.0 / det;
+    Ok([dot3(&c0, b) * inv, dot3(&c1, b) * inv, dot3(&c2, b) * inv])
+}
+
+/// The largest |entry| of a 6 x 6 matrix given by its columns (for [`Singular::scale`]).
+fn largest_entry(columns: &[[f64; 6]; 6]) -> f64 {
+    columns
+        .as_flattened()
+        .iter()
+        .fold(0.0, |m: f64, x| if x.abs() > m { x.abs() } else { m })
+}
+
+#[inline(always)]
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+fn add3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// Where the wrist centre of `model` lies on joint 4's axis (the distance from joint 4's frame
+/// origin), when joints 4 to 6 of a 6-joint arm are revolute with axes meeting in one point to
+/// `1e-13` of the arm's size; `None` otherwise. The axes are read at `q = 0`: each wrist axis is
+/// fixed in the link before it, so where they meet does not depend on `q`.
+pub(crate) fn spherical_wrist(model: &ArmModel) -> Option<f64> {
+    if model.dof() != 6
+        || model.links[3..]
+            .iter()
+            .any(|(_, kind)| *kind != JointKind::Revolute)
+    {
+        return None;
+    }
+    let mut ws = ArmWorkspace::new(model);
+    model.forward_kinematics_unchecked(&mut ws, &[0.0; 6]);
+    let frames = &ws.base_from_joint;
+    let axis = |k: usize| (frames[k].origin(), frames[k].axis(2));
+    let size = frames
+        .iter()
+        .map(|f| f.origin().norm())
+        .chain([ws.base_from_tool.origin().norm()])
+        .fold(0.0, f64::max);
+    let tolerance = 1e-13 * size.max(1.0);
+    let ((o4, z4), (o5, z5), (o6, z6)) = (axis(3), axis(4), axis(5));
+    // The point of axis 4 nearest to axis 5 (Eberly's closest points of two lines): with
+    // d = o5 - o4, t = (d . z4 - (z4 . z5)(d . z5)) / (1 - (z4 . z5)^2) for unit z4, z5.
+    let cosine = z4.dot(&z5);
+    let sine2 = 1.0 - cosine * cosine;
+    if sine2 < 1e-12 {
+        return None; // parallel: no single point
+    }
+    let d = o5 - o4;
+    let t = (d.dot(&z4) - cosine * d.dot(&z5)) / sine2;
+    let centre = o4 + z4 * t;
+    let off_axis = |o: &Vector3<f64>, z: &Vector3<f64>| (centre - o).cross(z).norm();
+    (off_axis(&o5, &z5) <= tolerance && off_axis(&o6, &z6) <= tolerance && t.is_finite())
+        .then_some(t)
+}
+
 /// [`solve6`] on the columns of `[a | b]` (overwritten).
 ///
 /// Gaussian elimination with partial pivoting, column by column, with implicit row exchanges:
@@ -237,8 +424,12 @@ impl ArmModel {
         // `[J | xi]`, which the solver takes as they are.
         let [j0, j1, j2, j3, j4, j5] = self.aligned_columns(ws)?;
         let [v, w] = rotate_to_base(ws, xi_body);
-        let mut columns = [j0, j1, j2, j3, j4, j5, [v[0], v[1], v[2], w[0], w[1], w[2]]];
-        let dq = Vector6::from(solve_columns(&mut columns)?);
+        let rhs = [v[0], v[1], v[2], w[0], w[1], w[2]];
+        let dq = Vector6::from(match self.wrist_to_tool_array(ws) {
+            // Two 3 x 3 blocks (Sec. 3.3.1 of Siciliano et al., see solve6_spherical_wrist).
+            Some(r) => solve_wrist_columns(&[j0, j1, j2, j3, j4, j5], &r, &rhs)?,
+            None => solve_columns(&mut [j0, j1, j2, j3, j4, j5, rhs])?,
+        });
         for (qk, d) in q.iter_mut().zip(dq.iter()) {
             *qk += d;
         }
@@ -297,6 +488,22 @@ impl ArmModel {
             out.copy_from_slice(&jacobian_column(&p, joint, *kind));
         }
         Ok(())
+    }
+
+    /// The tool origin minus the wrist centre, in base axes, at the last forward kinematics in
+    /// `ws`, for an arm with a spherical wrist ([`ArmModel::has_spherical_wrist`]); `None`
+    /// otherwise. With [`ArmModel::base_aligned_jacobian6`] it gives [`solve6_spherical_wrist`].
+    #[inline]
+    pub fn wrist_to_tool(&self, ws: &ArmWorkspace) -> Option<Vector3<f64>> {
+        self.wrist_to_tool_array(ws).map(Vector3::from)
+    }
+
+    #[inline(always)]
+    pub(crate) fn wrist_to_tool_array(&self, ws: &ArmWorkspace) -> Option<[f64; 3]> {
+        let along = self.wrist_along_axis4?;
+        let [_, _, z, o] = ws.base_from_joint.get(3)?.columns;
+        let p = ws.base_from_tool.columns[3];
+        Some(std::array::from_fn(|i| p[i] - (o[i] + along * z[i])))
     }
 
     /// `diag(R, R) xi_body`, `R` the tool rotation of the last forward kinematics in `ws`.

@@ -2,8 +2,10 @@
 //! [`crate::plan`], public so that it can be measured on its own and driven from a controller.
 
 use arrayvec::ArrayVec;
-use coop_kinematics::{ArmModel, ArmWorkspace, Singular, StepError, solve6};
-use coop_se3::{Isometry3, Matrix6, Twist, Vector6, log_se3};
+use coop_kinematics::{
+    ArmModel, ArmWorkspace, Singular, StepError, solve6, solve6_spherical_wrist,
+};
+use coop_se3::{Isometry3, Matrix6, Twist, Vector3, Vector6, log_se3};
 use nalgebra::{SMatrix, SVector};
 
 use crate::conditioning::{ConditioningCounts, SigmaMonitor, exact};
@@ -28,8 +30,13 @@ type PaddedJoints = SVector<f64, MAX_JOINTS>;
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 enum Solver {
-    /// Six joints: eq. (20), `J dq = xi`, with the 6 x 6 elimination.
-    Square { jacobian: Matrix6<f64> },
+    /// Six joints: eq. (20), `J dq = xi`, with the 6 x 6 elimination, or for an arm with a
+    /// spherical wrist two 3 x 3 blocks (`wrist_to_tool` the tool origin minus the wrist
+    /// centre; `coop_kinematics::solve6_spherical_wrist`).
+    Square {
+        jacobian: Matrix6<f64>,
+        wrist_to_tool: Option<Vector3<f64>>,
+    },
     /// More joints: `J^T = Q R` (Householder, fixed size). Then `J = R^T Q^T`, the least-norm
     /// solution of `J dq = xi` is `dq = Q R^-T xi`, the projector onto the null space is
     /// `I - Q Q^T`, and `R` (6 x 6) has the singular values of `J`, which the conditioning check
@@ -45,6 +52,7 @@ impl Solver {
         if model.dof() == 6 {
             return Ok(Self::Square {
                 jacobian: model.base_aligned_jacobian6(ws)?,
+                wrist_to_tool: model.wrist_to_tool(ws),
             });
         }
         let mut j = PaddedJacobian::zeros();
@@ -59,7 +67,7 @@ impl Solver {
     /// The 6 x 6 matrix whose singular values are the Jacobian's.
     fn conditioning_matrix(&self) -> &Matrix6<f64> {
         match self {
-            Self::Square { jacobian } => jacobian,
+            Self::Square { jacobian, .. } => jacobian,
             Self::Redundant { r, .. } => r,
         }
     }
@@ -87,7 +95,7 @@ impl Solver {
             scale: m.amax(),
         };
         match self {
-            Self::Square { jacobian } if lambda2 > 0.0 => {
+            Self::Square { jacobian, .. } if lambda2 > 0.0 => {
                 // (J^T J + lambda^2 I) dq = J^T rhs: symmetric positive definite for lambda > 0.
                 let normal = jacobian.tr_mul(jacobian) + Matrix6::identity() * lambda2;
                 let dq = normal
@@ -96,7 +104,11 @@ impl Solver {
                     .solve(&jacobian.tr_mul(rhs));
                 Ok(joints(dq.as_slice()))
             }
-            Self::Square { jacobian } => Ok(joints(solve6(jacobian, rhs)?.as_slice())),
+            Self::Square {
+                jacobian,
+                wrist_to_tool: Some(r),
+            } => Ok(joints(solve6_spherical_wrist(jacobian, r, rhs)?.as_slice())),
+            Self::Square { jacobian, .. } => Ok(joints(solve6(jacobian, rhs)?.as_slice())),
             Self::Redundant { q_factor, r } if lambda2 > 0.0 => {
                 // J = R^T Q^T: J J^T = R^T R, J^T = Q R.
                 let normal = r.tr_mul(r) + Matrix6::identity() * lambda2;
@@ -339,8 +351,12 @@ impl<'m> ArmStepper<'m> {
         match self.model.forward_kinematics(&mut self.ws, q) {
             Ok(base_from_tool) => {
                 match &mut self.solver {
-                    Solver::Square { jacobian } => {
-                        self.model.base_aligned_jacobian6_into(&self.ws, jacobian)?
+                    Solver::Square {
+                        jacobian,
+                        wrist_to_tool,
+                    } => {
+                        self.model.base_aligned_jacobian6_into(&self.ws, jacobian)?;
+                        *wrist_to_tool = self.model.wrist_to_tool(&self.ws);
                     }
                     solver => *solver = Solver::at(self.model, &self.ws)?,
                 }
