@@ -155,15 +155,16 @@ fn solve3(
     // of the lengths), squared to need no square root; a NaN fails the test.
     let bound = 64.0 * f64::EPSILON;
     let volume = dot3(&a[0], &a[0]) * dot3(&a[1], &a[1]) * dot3(&a[2], &a[2]);
-    if !(det * det > bound * bound * volume) {
-        return Err(Singular {
-            column,
-            pivot: det.abs() / dot3(&c0, &c0).sqrt(),
-            scale: largest_entry(whole),
-        });
+    let usable = det * det > bound * bound * volume;
+    if usable {
+        let inv = 1.0 / det;
+        return Ok([dot3(&c0, b) * inv, dot3(&c1, b) * inv, dot3(&c2, b) * inv]);
     }
-    let inv = 1.0 / det;
-    Ok([dot3(&c0, b) * inv, dot3(&c1, b) * inv, dot3(&c2, b) * inv])
+    Err(Singular {
+        column,
+        pivot: det.abs() / dot3(&c0, &c0).sqrt(),
+        scale: largest_entry(whole),
+    })
 }
 
 /// The largest |entry| of a 6 x 6 matrix given by its columns (for [`Singular::scale`]).
