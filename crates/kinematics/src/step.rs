@@ -167,7 +167,10 @@ fn solve3(
     })
 }
 
-/// The largest |entry| of a 6 x 6 matrix given by its columns (for [`Singular::scale`]).
+/// The largest |entry| of a 6 x 6 matrix given by its columns (for [`Singular::scale`]): only
+/// a failed solve reads it.
+#[cold]
+#[inline(never)]
 fn largest_entry(columns: &[[f64; 6]; 6]) -> f64 {
     columns
         .as_flattened()

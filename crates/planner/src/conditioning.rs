@@ -10,11 +10,11 @@
 //!   Cholesky factorisation decides (Sylvester's law of inertia: it meets a non-positive pivot
 //!   iff an eigenvalue is `<= s^2`).
 //!
-//! A certificate takes `s = (1 - tolerance / 4) |J v|`; when the factorisation succeeds, `s` is
-//! a proved lower bound, at most `tolerance / 4` (relative) below the exact value. The same
+//! A certificate takes `s = (1 - tolerance / 16) |J v|`; when the factorisation succeeds, `s` is
+//! a proved lower bound, at most `tolerance / 16` (relative) below the exact value. The same
 //! factor then gives one step of shifted inverse iteration, `v <- (J^T J - s^2 I)^-1 v`, whose
 //! shift sits just below `sigma_min^2`, so `v` stays converged (the other directions shrink by
-//! about `(tolerance / 2) sigma_min^2 / (sigma_2^2 - sigma_min^2)` per certificate). Between
+//! about `(tolerance / 8) sigma_min^2 / (sigma_2^2 - sigma_min^2)` per certificate). Between
 //! certificates, Weyl's inequality carries the last one forward: `sigma_min(J) >=
 //! s_ref - |J - J_ref|_F` (36 multiply-adds), reported while it stays within `tolerance` of the
 //! upper bound `|J v|`. When the factorisation fails (`v` went stale) or the bound comes within
@@ -29,8 +29,8 @@
 //! A step costs a 6 x 6 difference norm and a matrix-vector product (about 110 flops); a
 //! certificate adds `J^T J`, a 6 x 6 Cholesky and two triangular solves (about 300 flops).
 //! On the paper example (3 arms,
-//! default tolerance 0.02) certificates fall on 27 % of the arm-steps at N = 400, 12 % at
-//! N = 1000 and 0.13 % at N = 10^5 (319, 364, 399 in all: roughly one per arm per 1 % of the
+//! default tolerance 0.02) certificates fall on 23 % of the arm-steps at N = 400, 10 % at
+//! N = 1000 and 0.11 % at N = 10^5 (278, 305, 325 in all: roughly one per arm per 1 % of the
 //! path), and the SVD runs only at the start (`RunSummary::conditioning`; the test
 //! `the_conditioning_check_certifies_rarely...` in `tests/paper_example.rs` prints them); an
 //! SVD every few steps made the time per step depend on N.
@@ -98,11 +98,12 @@ impl SigmaMonitor {
             if weyl >= (1.0 - tolerance) * upper && weyl >= 2.0 * threshold {
                 return weyl;
             }
-            // A new certificate, a quarter of the tolerance below the upper bound, so that
-            // Weyl's bound from it lasts for the next steps; failing that (v has drifted from
+            // A new certificate, a sixteenth of the tolerance below the upper bound, so that
+            // Weyl's bound from it lasts for the next steps (a quarter made 19 % more
+            // certificates on the `arm_step` bench's paths); failing that (v has drifted from
             // the smallest direction, as when two singular values come close), the whole
             // tolerance below it, which is still a valid report and far cheaper than an SVD.
-            for fraction in [0.25, 1.0] {
+            for fraction in [0.0625, 1.0] {
                 let lower = upper * (1.0 - fraction * tolerance);
                 if lower >= 2.0 * threshold
                     && let Some(l) = cholesky6(&gram_lower(j, lower * lower))
@@ -167,21 +168,26 @@ fn exact_with_vector(j: &Matrix6<f64>) -> (f64, Vector6<f64>) {
 
 /// The lower triangle of `J^T J - shift I`, row by row (`[p][q]` for `q <= p`): the dot products
 /// of `J`'s columns, which nalgebra keeps contiguous.
-#[allow(clippy::needless_range_loop)] // indices as in the formulas
 fn gram_lower(j: &Matrix6<f64>, shift: f64) -> [[f64; 6]; 6] {
-    let e = j.as_slice();
+    let column = |k: usize| -> [f64; 6] { std::array::from_fn(|i| j[(i, k)]) };
+    let columns: [[f64; 6]; 6] = std::array::from_fn(column);
     let mut a = [[0.0; 6]; 6];
-    for p in 0..6 {
-        for q in 0..=p {
-            let mut s = 0.0;
-            for r in 0..6 {
-                s += e[6 * p + r] * e[6 * q + r];
-            }
-            a[p][q] = s;
+    for (p, row) in a.iter_mut().enumerate() {
+        for (q, entry) in row.iter_mut().enumerate().take(p + 1) {
+            *entry = dot6(&columns[p], &columns[q]);
         }
-        a[p][p] -= shift;
+        row[p] -= shift;
     }
     a
+}
+
+/// A dot product of 6-vectors summed in two interleaved halves (even and odd entries), the
+/// shape two-lane SIMD computes.
+#[inline(always)]
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    let even = a[0] * b[0] + a[2] * b[2] + a[4] * b[4];
+    let odd = a[1] * b[1] + a[3] * b[3] + a[5] * b[5];
+    even + odd
 }
 
 /// The lower Cholesky factor `L` (`a = L L^T`) of the symmetric 6 x 6 `a`, read from its lower
@@ -310,20 +316,20 @@ mod tests {
         assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
         // From there the cheap bounds work on b's neighbours: v was renewed. On b itself
         // Weyl's bound (distance 0) is the exact value again; 5 % away it is too loose, and a
-        // certificate a quarter of the tolerance below |J v| = 0.21 is proved instead.
+        // certificate a sixteenth of the tolerance below |J v| = 0.21 is proved instead.
         assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
         let mut b2 = b;
         b2[(0, 0)] = 0.21;
         let reported = monitor.update(&b2, 0.02, 1e-4);
         assert!(
-            (reported - 0.21 * (1.0 - 0.005)).abs() < 1e-12,
+            (reported - 0.21 * (1.0 - 0.02 / 16.0)).abs() < 1e-12,
             "{reported}"
         );
         // and Weyl's bound from that certificate serves a step 1e-4 further.
         b2[(0, 0)] = 0.2101;
         let reported = monitor.update(&b2, 0.02, 1e-4);
         assert!(
-            (reported - (0.21 * 0.995 - 1e-4)).abs() < 1e-12,
+            (reported - (0.21 * (1.0 - 0.02 / 16.0) - 1e-4)).abs() < 1e-12,
             "{reported}"
         );
     }

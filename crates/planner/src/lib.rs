@@ -237,7 +237,7 @@ pub struct PlannerSettings {
     pub initial_tolerance: f64,
     /// Accuracy of the per-step `sigma_min`, in `[0, 1)`: a proved lower bound at most
     /// `sigma_tolerance` (relative) below the exact value; the exact value wherever `sigma_min`
-    /// comes within twice `min_sigma`. 0 computes the exact SVD at every step (several times
+    /// comes within twice `min_sigma` (twice the damping onset when [`Damping`] is on). 0 computes the exact SVD at every step (several times
     /// slower); see [`StepView::sigma_min`].
     pub sigma_tolerance: f64,
     /// The pairs of arms `eps_p` and `eps_o` sum over: all (the paper's, O(m^2) per instant) or
@@ -472,7 +472,7 @@ pub struct StepView<'a> {
     pub metrics: StepMetrics,
     /// Each arm's smallest singular value of the body Jacobian where the step that led here
     /// started (at step 0: at the initial configuration): exact at step 0, wherever it comes
-    /// within twice `min_sigma`, and with `sigma_tolerance = 0`; elsewhere a proved lower bound
+    /// within twice `min_sigma` (twice the damping onset when damping is on), and with `sigma_tolerance = 0`; elsewhere a proved lower bound
     /// at most `sigma_tolerance` (relative) below the exact value (a Cholesky certificate carried
     /// by Weyl's inequality, `conditioning.rs`).
     pub sigma_min: &'a [f64],
@@ -950,13 +950,19 @@ pub fn plan(
     // of them (a slowed plan has at most N / min_scale).
     let mut degraded_steps = Vec::with_capacity(if settings.damping.is_some() { n } else { 0 });
     let mut eps_p_max_regular = metrics.eps_p;
+    // Where sigma_min steers the motion (the damping and the slowing scale below the onset),
+    // it is the exact value: the certified bound jumps by up to `sigma_tolerance` at each new
+    // certificate, and the scale would pass those jumps on to the joint accelerations.
+    let exact_below = settings
+        .damping
+        .map_or(settings.min_sigma, |d| d.onset.max(settings.min_sigma));
     while progress < n as f64 {
         // Every arm's conditioning at the step's start (the steppers hold FK and the Jacobian
         // at q[i], from instant 0 or the step before): a singular arm stops the plan, unless
         // damping is on, which then slows the step for all.
         let mut weakest = (f64::INFINITY, 0);
         for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
-            sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, settings.min_sigma);
+            sigma_min[i] = stepper.sigma_min(settings.sigma_tolerance, exact_below);
             if sigma_min[i] < lowest[i].0 {
                 lowest[i] = (sigma_min[i], q[i].clone());
             }
