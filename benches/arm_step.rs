@@ -3,8 +3,8 @@
 //! rates through a QR of J^T), in each mode as `coop_planner::plan` runs it:
 //!
 //! - `open-loop`: the conditioning check (`sigma_min`), the tool twist of eq. (18) from the
-//!   segment's twist, the solve of eq. (20), the update and the forward kinematics and Jacobian
-//!   at the new `q`;
+//!   segment's twist (the adjoint matrix product, as `CooperativeSystem::tool_twist`), the
+//!   solve of eq. (20), the update and the forward kinematics and Jacobian at the new `q`;
 //! - `closed-loop`: the same with the twist from the actual to the desired tool pose
 //!   (`log(T(q)^-1 T_des)`) instead of eq. (18);
 //! - `newton-iteration`: one more iteration of the same step within an instant (no conditioning
@@ -26,7 +26,7 @@ use std::hint::black_box;
 use coop_bench::fixtures;
 use coop_kinematics::{ArmModel, robots};
 use coop_planner::ArmStepper;
-use coop_se3::{Isometry3, Twist, Vector3, transform_twist};
+use coop_se3::{Isometry3, Twist, Vector3, adjoint};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const CONFIGURATIONS: usize = 64;
@@ -80,6 +80,7 @@ fn arm_step(c: &mut Criterion) {
         let mut group = c.benchmark_group(format!("arm-step/{name}"));
         // A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
         let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
+        let eq18 = adjoint(&tool_from_grasp);
         let xi = segment();
 
         let mut arms = steppers(&model);
@@ -90,7 +91,7 @@ fn arm_step(c: &mut Criterion) {
                 k += 1;
                 let arm = &mut arms[i];
                 let sigma = arm.sigma_min(SIGMA_TOLERANCE, MIN_SIGMA);
-                let xi_tool = transform_twist(&tool_from_grasp, &(xi * sign));
+                let xi_tool = Twist::from_vector6(&(eq18 * (xi * sign).to_vector6()));
                 arm.step(black_box(&xi_tool))
                     .expect("a step along a well-conditioned path");
                 sigma

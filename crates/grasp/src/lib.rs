@@ -60,7 +60,9 @@
 #![deny(missing_docs)]
 
 use coop_kinematics::ArmModel;
-use coop_se3::{Isometry3, Matrix3, Twist, UnitQuaternion, rotation_from_matrix3, transform_twist};
+use coop_se3::{
+    Isometry3, Matrix3, Matrix6, Twist, UnitQuaternion, adjoint, rotation_from_matrix3,
+};
 
 /// The paper's `Theta` of eq. (3b): the grasp frame in the tool frame,
 /// `x_grasp = -x_tool`, `y_grasp = z_tool`, `z_grasp = y_tool` (its own inverse).
@@ -177,8 +179,11 @@ pub struct CooperativeSystem {
     arms: Vec<CooperativeArm>,
     master: usize,
     master_grasp_from_grasp: Vec<Isometry3<f64>>,
-    // Derived: X_i^-1 = tool_from_master_grasp_i, the adjoint of eq. (18).
+    // Derived: X_i^-1 = tool_from_master_grasp_i, and its adjoint matrix, eq. (18): the planner
+    // maps a twist through it for every arm at every step, and the 6 x 6 product costs less
+    // than rotating two vectors by the quaternion (`transform_twist`).
     tool_from_master_grasp: Vec<Isometry3<f64>>,
+    tool_twist_adjoint: Vec<Matrix6<f64>>,
 }
 
 impl CooperativeSystem {
@@ -231,12 +236,14 @@ impl CooperativeSystem {
             .iter()
             .zip(&master_grasp_from_grasp)
             .map(|(arm, k)| (k * arm.tool_from_grasp.inverse()).inverse())
-            .collect();
+            .collect::<Vec<_>>();
+        let tool_twist_adjoint = tool_from_master_grasp.iter().map(adjoint).collect();
         Ok(Self {
             arms,
             master,
             master_grasp_from_grasp,
             tool_from_master_grasp,
+            tool_twist_adjoint,
         })
     }
 
@@ -346,7 +353,7 @@ impl CooperativeSystem {
     /// master grasp frame: `Ad(tool_from_master_grasp_i) xi`.
     #[track_caller]
     pub fn tool_twist(&self, i: usize, xi_master_grasp: &Twist) -> Twist {
-        transform_twist(&self.tool_from_master_grasp[i], xi_master_grasp)
+        Twist::from_vector6(&(self.tool_twist_adjoint[i] * xi_master_grasp.to_vector6()))
     }
 
     /// The master grasp frame in the world implied by arm i's actual tool pose

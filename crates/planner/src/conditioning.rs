@@ -6,9 +6,9 @@
 //! before is nearly right again, and two cheap facts bracket the new value:
 //!
 //! - upper bound: `sigma_min(J) <= |J v|` for any unit `v` (min-max characterisation);
-//! - lower bound: `sigma_min(J) >= s` exactly when `J^T J - s^2 I` is positive definite, which a
-//!   Cholesky factorisation decides (Sylvester's law of inertia: it meets a non-positive pivot
-//!   iff an eigenvalue is `<= s^2`).
+//! - lower bound: `sigma_min(J) >= s` exactly when `J^T J - s^2 I` is positive definite, which an
+//!   `L D L^T` factorisation (Cholesky without its square roots) decides (Sylvester's law of
+//!   inertia: it meets a non-positive pivot iff an eigenvalue is `<= s^2`).
 //!
 //! A certificate takes `s = (1 - tolerance / 16) |J v|`; when the factorisation succeeds, `s` is
 //! a proved lower bound, at most `tolerance / 16` (relative) below the exact value. The same
@@ -22,12 +22,15 @@
 //! reference: every singularity decision uses an exact value. So every reported value is a
 //! proved lower bound at most `tolerance` below the exact one.
 //!
-//! Rounding: a Cholesky factorisation that succeeds in floating point is exact for a matrix
-//! within about `6 eps |J|^2` of `J^T J - s^2 I`; that is far below the margin
+//! Rounding: an `L D L^T` factorisation that succeeds in floating point is exact for a matrix
+//! within about `6 eps |J|^2` of `J^T J - s^2 I`, as Cholesky's is: it is elimination with
+//! `U = D L^T`, so `|dA| <= gamma_6 |L| |D| |L^T|` (Higham, "Accuracy and Stability of Numerical
+//! Algorithms", 2nd ed., Theorem 9.3), and with positive pivots Cauchy-Schwarz bounds each entry
+//! of `|L| |D| |L^T|` by the diagonal of `L D L^T`, at most `|J|^2`; that is far below the margin
 //! `(1 - (1 - tolerance)^2) sigma_min^2` wherever the bound is used (`sigma_min >= 2 min_sigma`).
 //!
 //! A step costs a 6 x 6 difference norm and a matrix-vector product (about 110 flops); a
-//! certificate adds `J^T J`, a 6 x 6 Cholesky and two triangular solves (about 300 flops).
+//! certificate adds `J^T J`, a 6 x 6 `L D L^T` and two triangular solves (about 300 flops).
 //! On the paper example (3 arms,
 //! default tolerance 0.02) certificates fall on 23 % of the arm-steps at N = 400, 10 % at
 //! N = 1000 and 0.11 % at N = 10^5 (278, 305, 325 in all: roughly one per arm per 1 % of the
@@ -54,7 +57,7 @@ pub(crate) struct SigmaMonitor {
 /// carried a bound forward by Weyl's inequality.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ConditioningCounts {
-    /// Cholesky certificates.
+    /// `L D L^T` certificates.
     pub certificates: usize,
     /// Exact SVDs.
     pub svds: usize,
@@ -90,11 +93,11 @@ impl SigmaMonitor {
     /// docs). `tolerance` is in `[0, 1)`.
     pub(crate) fn update(&mut self, j: &Matrix6<f64>, tolerance: f64, threshold: f64) -> f64 {
         if tolerance > 0.0 {
-            let upper = (j * self.v).norm();
+            let upper = norm_of_product(j, &self.v);
             // Weyl: sigma_min moves by at most |J - J_ref|_2 <= |J - J_ref|_F, so the bound
             // proved at J_ref still holds, loosened by that distance; it is kept while it is
             // within the tolerance of the upper bound (a NaN fails the comparisons).
-            let weyl = self.lower_ref - (j - self.j_ref).norm();
+            let weyl = self.lower_ref - frobenius_distance(j, &self.j_ref);
             if weyl >= (1.0 - tolerance) * upper && weyl >= 2.0 * threshold {
                 return weyl;
             }
@@ -106,9 +109,9 @@ impl SigmaMonitor {
             for fraction in [0.0625, 1.0] {
                 let lower = upper * (1.0 - fraction * tolerance);
                 if lower >= 2.0 * threshold
-                    && let Some(l) = cholesky6(&gram_lower(j, lower * lower))
+                    && let Some(factors) = ldl6(&gram_lower(j, lower * lower))
                 {
-                    let w = cholesky6_solve(&l, &self.v);
+                    let w = ldl6_solve(&factors, &self.v);
                     let norm = w.norm();
                     if norm.is_finite() && norm > 0.0 {
                         self.v = w / norm;
@@ -166,8 +169,55 @@ fn exact_with_vector(j: &Matrix6<f64>) -> (f64, Vector6<f64>) {
     }
 }
 
+/// The 36 entries of `m`, column by column (nalgebra's storage order).
+#[inline(always)]
+fn entries(m: &Matrix6<f64>) -> &[f64; 36] {
+    m.as_slice()
+        .try_into()
+        .expect("a 6 x 6 matrix has 36 entries")
+}
+
+/// `|J v|`, column by column in two halves (columns 0-2 and 3-5 summed apart, so each lane's
+/// chain of dependent additions is three long, not six).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // fixed indices: the loops unroll
+fn norm_of_product(j: &Matrix6<f64>, v: &Vector6<f64>) -> f64 {
+    let e = entries(j);
+    let half = |first: usize| -> [f64; 6] {
+        let mut p = [0.0; 6];
+        for i in 0..6 {
+            p[i] = e[6 * first + i] * v[first]
+                + e[6 * (first + 1) + i] * v[first + 1]
+                + e[6 * (first + 2) + i] * v[first + 2];
+        }
+        p
+    };
+    let (a, b) = (half(0), half(3));
+    let product: [f64; 6] = std::array::from_fn(|i| a[i] + b[i]);
+    dot6(&product, &product).sqrt()
+}
+
+/// `|a - b|_F` in four interleaved partial sums: one running sum of 36 squares is a chain of
+/// 36 dependent additions, four take a quarter of its latency (and fill two SIMD registers;
+/// more sums ran out of registers).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // fixed indices: the loops unroll
+fn frobenius_distance(a: &Matrix6<f64>, b: &Matrix6<f64>) -> f64 {
+    let (a, b) = (entries(a), entries(b));
+    let mut sums = [0.0; 4];
+    for k in 0..9 {
+        for l in 0..4 {
+            let d = a[4 * k + l] - b[4 * k + l];
+            sums[l] += d * d;
+        }
+    }
+    ((sums[0] + sums[1]) + (sums[2] + sums[3])).sqrt()
+}
+
 /// The lower triangle of `J^T J - shift I`, row by row (`[p][q]` for `q <= p`): the dot products
-/// of `J`'s columns, which nalgebra keeps contiguous.
+/// of `J`'s columns, which nalgebra keeps contiguous. Inlined with [`ldl6`], so that the matrix
+/// is not built in memory.
+#[inline(always)]
 fn gram_lower(j: &Matrix6<f64>, shift: f64) -> [[f64; 6]; 6] {
     let column = |k: usize| -> [f64; 6] { std::array::from_fn(|i| j[(i, k)]) };
     let columns: [[f64; 6]; 6] = std::array::from_fn(column);
@@ -190,53 +240,70 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     even + odd
 }
 
-/// The lower Cholesky factor `L` (`a = L L^T`) of the symmetric 6 x 6 `a`, read from its lower
-/// triangle, with `1 / L_jj` stored on the diagonal; `None` when a pivot is not positive (or
-/// NaN): `a` is then not positive definite.
+/// `a = L D L^T` with `L` unit lower triangular: Cholesky without its square roots (Cholesky's
+/// factor is `L D^(1/2)`), so the six pivots cost a division each and no `sqrt` sits on the
+/// factorisation's dependency chain (a certificate is latency-bound: the square roots were a
+/// third of its time).
+struct Ldl6 {
+    /// The strict lower triangle of `L` (`[i][k]` for `k < i`).
+    l: [[f64; 6]; 6],
+    /// `1 / D_jj`.
+    inverse_pivot: [f64; 6],
+}
+
+/// The `L D L^T` factors of the symmetric 6 x 6 `a`, read from its lower triangle; `None` when a
+/// pivot is not positive (or NaN): `a` is then not positive definite (Sylvester's law of
+/// inertia: `D` has as many positive entries as `a` has positive eigenvalues).
 #[allow(clippy::needless_range_loop)] // indices as in the formulas
-fn cholesky6(a: &[[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
+#[inline(always)]
+fn ldl6(a: &[[f64; 6]; 6]) -> Option<Ldl6> {
     let mut l = [[0.0; 6]; 6];
+    let mut pivot = [0.0; 6];
+    let mut inverse_pivot = [0.0; 6];
+    // Row j of L D, kept for the sums of the column below.
+    let mut ld = [0.0; 6];
     for j in 0..6 {
         let mut d = a[j][j];
         for k in 0..j {
-            d -= l[j][k] * l[j][k];
+            ld[k] = l[j][k] * pivot[k];
+            d -= ld[k] * l[j][k];
         }
         if d.is_nan() || d <= 0.0 {
             return None;
         }
-        // The diagonal keeps the pivot's reciprocal: the solves then multiply, and no division
-        // sits on their dependency chains.
-        let inverse = 1.0 / d.sqrt();
-        l[j][j] = inverse;
+        let inverse = 1.0 / d;
+        pivot[j] = d;
+        inverse_pivot[j] = inverse;
         for i in j + 1..6 {
             let mut s = a[i][j];
             for k in 0..j {
-                s -= l[i][k] * l[j][k];
+                s -= l[i][k] * ld[k];
             }
             l[i][j] = s * inverse;
         }
     }
-    Some(l)
+    Some(Ldl6 { l, inverse_pivot })
 }
 
-/// Solves `L L^T x = b` with the factor of [`cholesky6`].
+/// Solves `L D L^T x = b` with the factors of [`ldl6`].
 #[allow(clippy::needless_range_loop)] // indices as in the formulas
-fn cholesky6_solve(l: &[[f64; 6]; 6], b: &Vector6<f64>) -> Vector6<f64> {
+fn ldl6_solve(f: &Ldl6, b: &Vector6<f64>) -> Vector6<f64> {
+    let l = &f.l;
     let mut y = [0.0; 6];
     for i in 0..6 {
         let mut s = b[i];
         for k in 0..i {
             s -= l[i][k] * y[k];
         }
-        y[i] = s * l[i][i];
+        y[i] = s;
     }
     let mut x = Vector6::zeros();
     for i in (0..6).rev() {
-        let mut s = y[i];
+        let mut s = y[i] * f.inverse_pivot[i];
         for k in i + 1..6 {
             s -= l[k][i] * x[k];
         }
-        x[i] = s * l[i][i];
+        x[i] = s;
     }
     x
 }
@@ -343,7 +410,7 @@ mod tests {
     }
 
     #[test]
-    fn cholesky_factors_and_solves_and_refuses_indefinite_matrices() {
+    fn ldl_factors_and_solves_and_refuses_indefinite_matrices() {
         let j = path(3);
         let a = j.tr_mul(&j);
         let lower = gram_lower(&j, 0.0);
@@ -352,14 +419,23 @@ mod tests {
                 assert!((lower[p][q] - a[(p, q)]).abs() < 1e-14, "({p}, {q})");
             }
         }
-        let l = cholesky6(&lower).unwrap();
-        let lm = Matrix6::from_fn(|i, k| if i == k { 1.0 / l[i][i] } else { l[i][k] });
-        assert!((lm * lm.transpose() - a).norm() < 1e-12 * a.norm());
+        let f = ldl6(&lower).unwrap();
+        let l = Matrix6::from_fn(|i, k| match i.cmp(&k) {
+            std::cmp::Ordering::Equal => 1.0,
+            std::cmp::Ordering::Greater => f.l[i][k],
+            std::cmp::Ordering::Less => 0.0,
+        });
+        let d = Matrix6::from_diagonal(&Vector6::from_fn(|i, _| 1.0 / f.inverse_pivot[i]));
+        assert!((l * d * l.transpose() - a).norm() < 1e-12 * a.norm());
+        // Cholesky's factor is L D^(1/2): nalgebra's agrees.
+        let g = a.cholesky().unwrap().unpack();
+        let d_half = d.map(f64::sqrt);
+        assert!((l * d_half - g).norm() < 1e-12 * g.norm());
         let b = Vector6::new(1.0, -2.0, 0.5, 3.0, 0.0, 1.5);
-        let x = cholesky6_solve(&l, &b);
+        let x = ldl6_solve(&f, &b);
         assert!((a * x - b).norm() < 1e-10 * b.norm());
         let sigma = exact(&j);
-        assert!(cholesky6(&gram_lower(&j, (sigma * 1.001).powi(2))).is_none());
-        assert!(cholesky6(&gram_lower(&j, (sigma * 0.999).powi(2))).is_some());
+        assert!(ldl6(&gram_lower(&j, (sigma * 1.001).powi(2))).is_none());
+        assert!(ldl6(&gram_lower(&j, (sigma * 0.999).powi(2))).is_some());
     }
 }

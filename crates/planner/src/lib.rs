@@ -472,9 +472,10 @@ pub struct StepView<'a> {
     pub metrics: StepMetrics,
     /// Each arm's smallest singular value of the body Jacobian where the step that led here
     /// started (at step 0: at the initial configuration): exact at step 0, wherever it comes
-    /// within twice `min_sigma` (twice the damping onset when damping is on), and with `sigma_tolerance = 0`; elsewhere a proved lower bound
-    /// at most `sigma_tolerance` (relative) below the exact value (a Cholesky certificate carried
-    /// by Weyl's inequality, `conditioning.rs`).
+    /// within twice `min_sigma` (twice the damping onset when damping is on), and with
+    /// `sigma_tolerance = 0`; elsewhere a proved lower bound at most `sigma_tolerance` (relative)
+    /// below the exact value (an `L D L^T` certificate carried by Weyl's inequality,
+    /// `conditioning.rs`).
     pub sigma_min: &'a [f64],
     /// Newton iterations used to reach this instant (the largest over the arms; 1 for the
     /// closed-loop mode, 0 for open-loop and at step 0).
