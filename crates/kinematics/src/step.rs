@@ -79,24 +79,19 @@ pub fn solve6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Result<Vector6<f64>, Singul
 /// let x = solve6_spherical_wrist(&j, &r, &b).unwrap();
 /// assert_relative_eq!(x, solve6(&j, &b).unwrap(), epsilon = 1e-14);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn solve6_spherical_wrist(
     a: &Matrix6<f64>,
     wrist_to_tool: &Vector3<f64>,
     b: &Vector6<f64>,
 ) -> Result<Vector6<f64>, Singular> {
-    let column = |k: usize| -> [f64; 6] { std::array::from_fn(|i| a[(i, k)]) };
-    let columns = [
-        column(0),
-        column(1),
-        column(2),
-        column(3),
-        column(4),
-        column(5),
-    ];
+    // The columns read in place: a copy on the stack, stored and loaded back in pieces of
+    // other sizes, stalled the loads (store forwarding fails).
+    let (columns, _) = a.as_slice().as_chunks::<6>();
+    let columns: &[[f64; 6]; 6] = columns.try_into().expect("a 6 x 6 matrix has 6 columns");
     let r = [wrist_to_tool.x, wrist_to_tool.y, wrist_to_tool.z];
     let rhs = [b[0], b[1], b[2], b[3], b[4], b[5]];
-    solve_wrist_columns(&columns, &r, &rhs).map(Vector6::from)
+    solve_wrist_columns(columns, &r, &rhs).map(Vector6::from)
 }
 
 /// [`solve6_spherical_wrist`] on the columns of `a` (base-aligned, about the tool origin) and

@@ -383,6 +383,28 @@ impl<'m> ArmStepper<'m> {
     /// [`ArmStepper::step`].
     pub fn step_with_null_space(&mut self, xi_body: &Twist, weight: f64) -> Result<(), StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
+        // Six joints, undamped: eq. (20) in fixed-size arrays, kept in registers (through the
+        // general path's `Joints` the increment went to memory and back in pieces of other
+        // sizes, and the loads stalled).
+        if let (
+            Solver::Square {
+                jacobian,
+                wrist_to_tool,
+            },
+            0.0,
+            Ok(q0),
+        ) = (
+            &self.solver,
+            self.lambda2,
+            <&[f64; 6]>::try_from(self.q.as_slice()),
+        ) {
+            let dq = match wrist_to_tool {
+                Some(r) => solve6_spherical_wrist(jacobian, r, &rhs)?,
+                None => solve6(jacobian, &rhs)?,
+            };
+            let q: [f64; 6] = std::array::from_fn(|j| q0[j] + dq[j]);
+            return self.advance(&q);
+        }
         let z = || self.null_space_motion(&self.q, weight);
         let mut q = self.solver.rates(&rhs, z, self.q.len(), self.lambda2)?;
         for (q, q0) in q.iter_mut().zip(&self.q) {
