@@ -245,10 +245,21 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 /// factorisation's dependency chain (a certificate is latency-bound: the square roots were a
 /// third of its time).
 struct Ldl6 {
-    /// The strict lower triangle of `L` (`[i][k]` for `k < i`).
-    l: [[f64; 6]; 6],
+    /// The strict lower triangle of `L D` (`[i][k] = L_ik D_kk` for `k < i`). Kept unscaled,
+    /// so that a pivot's reciprocal enters the next column's sums by one product
+    /// (`c_jk^2 / D_kk`), not three (`L_jk`, then `L_jk D_kk`, then `L_jk (L_jk D_kk)`): the
+    /// chain from one pivot to the next is a division, a product and a difference.
+    c: [[f64; 6]; 6],
     /// `1 / D_jj`.
     inverse_pivot: [f64; 6],
+}
+
+impl Ldl6 {
+    /// `L_ik`, `k < i`.
+    #[inline(always)]
+    fn l(&self, i: usize, k: usize) -> f64 {
+        self.c[i][k] * self.inverse_pivot[k]
+    }
 }
 
 /// The `L D L^T` factors of the symmetric 6 x 6 `a`, read from its lower triangle; `None` when a
@@ -257,43 +268,38 @@ struct Ldl6 {
 #[allow(clippy::needless_range_loop)] // indices as in the formulas
 #[inline(always)]
 fn ldl6(a: &[[f64; 6]; 6]) -> Option<Ldl6> {
-    let mut l = [[0.0; 6]; 6];
-    let mut pivot = [0.0; 6];
+    let mut c = [[0.0; 6]; 6];
     let mut inverse_pivot = [0.0; 6];
-    // Row j of L D, kept for the sums of the column below.
-    let mut ld = [0.0; 6];
     for j in 0..6 {
+        // D_jj = a_jj - sum_k L_jk^2 D_kk = a_jj - sum_k c_jk^2 / D_kk (the latest pivot last,
+        // so the rest of the sum is ready when its reciprocal arrives).
         let mut d = a[j][j];
         for k in 0..j {
-            ld[k] = l[j][k] * pivot[k];
-            d -= ld[k] * l[j][k];
+            d -= c[j][k] * c[j][k] * inverse_pivot[k];
         }
         if d.is_nan() || d <= 0.0 {
             return None;
         }
-        let inverse = 1.0 / d;
-        pivot[j] = d;
-        inverse_pivot[j] = inverse;
+        inverse_pivot[j] = 1.0 / d;
         for i in j + 1..6 {
+            // c_ij = L_ij D_jj = a_ij - sum_k L_ik L_jk D_kk.
             let mut s = a[i][j];
             for k in 0..j {
-                s -= l[i][k] * ld[k];
+                s -= c[i][k] * c[j][k] * inverse_pivot[k];
             }
-            l[i][j] = s * inverse;
+            c[i][j] = s;
         }
     }
-    Some(Ldl6 { l, inverse_pivot })
+    Some(Ldl6 { c, inverse_pivot })
 }
 
 /// Solves `L D L^T x = b` with the factors of [`ldl6`].
-#[allow(clippy::needless_range_loop)] // indices as in the formulas
 fn ldl6_solve(f: &Ldl6, b: &Vector6<f64>) -> Vector6<f64> {
-    let l = &f.l;
     let mut y = [0.0; 6];
     for i in 0..6 {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
+        for (k, yk) in y.iter().enumerate().take(i) {
+            s -= f.l(i, k) * yk;
         }
         y[i] = s;
     }
@@ -301,7 +307,7 @@ fn ldl6_solve(f: &Ldl6, b: &Vector6<f64>) -> Vector6<f64> {
     for i in (0..6).rev() {
         let mut s = y[i] * f.inverse_pivot[i];
         for k in i + 1..6 {
-            s -= l[k][i] * x[k];
+            s -= f.l(k, i) * x[k];
         }
         x[i] = s;
     }
@@ -422,7 +428,7 @@ mod tests {
         let f = ldl6(&lower).unwrap();
         let l = Matrix6::from_fn(|i, k| match i.cmp(&k) {
             std::cmp::Ordering::Equal => 1.0,
-            std::cmp::Ordering::Greater => f.l[i][k],
+            std::cmp::Ordering::Greater => f.l(i, k),
             std::cmp::Ordering::Less => 0.0,
         });
         let d = Matrix6::from_diagonal(&Vector6::from_fn(|i, _| 1.0 / f.inverse_pivot[i]));
