@@ -126,15 +126,20 @@ fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
     if run_serial()? != run_parallel()? {
         return Err("the parallel batch differs from the serial one".into());
     }
-    let serial = median_time(BATCH_REPETITIONS, || {
+    // Serial and parallel runs alternate, so that a change in what else the machine runs (its
+    // cores are shared) falls on both medians alike.
+    let (mut serial, mut parallel) = (Vec::new(), Vec::new());
+    for _ in 0..BATCH_REPETITIONS {
+        let start = Instant::now();
         std::hint::black_box(run_serial()?);
-        Ok(())
-    })?;
-    let parallel = median_time(BATCH_REPETITIONS, || {
+        serial.push(start.elapsed());
+        let start = Instant::now();
         std::hint::black_box(run_parallel()?);
-        Ok(())
-    })?;
-    Ok((serial, parallel))
+        parallel.push(start.elapsed());
+    }
+    serial.sort();
+    parallel.sort();
+    Ok((serial[serial.len() / 2], parallel[parallel.len() / 2]))
 }
 
 fn ring_table(rows: &[RingRow]) -> String {
@@ -233,8 +238,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let (serial, parallel) = batch(&task)?;
     let batch_line = format!(
         "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
-         turn), serially {} and on {BATCH_THREADS} rayon threads {} (median of \
-         {BATCH_REPETITIONS}, same summaries checked): speed-up {:.2}x.",
+         turn), serially {} and on {BATCH_THREADS} rayon threads {} (medians of \
+         {BATCH_REPETITIONS}, the two alternating; same summaries checked): speed-up {:.2}x.",
         format_duration(serial),
         format_duration(parallel),
         serial.as_secs_f64() / parallel.as_secs_f64()
