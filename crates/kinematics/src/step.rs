@@ -62,8 +62,8 @@ pub fn solve6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Result<Vector6<f64>, Singul
 /// condition number times the rounding unit, like elimination's. A block whose determinant is
 /// below `64 eps` times the product of its column lengths (or NaN) is [`Singular`] (column 0
 /// for the arm block, 3 for the wrist; `pivot` the distance of the block's first column from
-/// the plane of the other two). The result is that of [`solve6`] to rounding; the columns 4 to
-/// 6 of `a` (whose part about `c` vanishes) are not read.
+/// the plane of the other two). The result is that of [`solve6`] to rounding; the linear parts
+/// of columns 4 to 6 of `a` (which vanish about `c`) are not read.
 ///
 /// ```
 /// use approx::assert_relative_eq;

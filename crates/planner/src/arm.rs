@@ -386,18 +386,13 @@ impl<'m> ArmStepper<'m> {
         // Six joints, undamped: eq. (20) in fixed-size arrays, kept in registers (through the
         // general path's `Joints` the increment went to memory and back in pieces of other
         // sizes, and the loads stalled).
-        if let (
-            Solver::Square {
+        if self.lambda2 == 0.0
+            && let Solver::Square {
                 jacobian,
                 wrist_to_tool,
-            },
-            0.0,
-            Ok(q0),
-        ) = (
-            &self.solver,
-            self.lambda2,
-            <&[f64; 6]>::try_from(self.q.as_slice()),
-        ) {
+            } = &self.solver
+            && let Ok(q0) = <&[f64; 6]>::try_from(self.q.as_slice())
+        {
             let dq = match wrist_to_tool {
                 Some(r) => solve6_spherical_wrist(jacobian, r, &rhs)?,
                 None => solve6(jacobian, &rhs)?,

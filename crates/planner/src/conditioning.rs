@@ -23,10 +23,12 @@
 //! proved lower bound at most `tolerance` below the exact one.
 //!
 //! Rounding: an `L D L^T` factorisation that succeeds in floating point is exact for a matrix
-//! within about `6 eps |J|^2` of `J^T J - s^2 I`, as Cholesky's is: it is elimination with
-//! `U = D L^T`, so `|dA| <= gamma_6 |L| |D| |L^T|` (Higham, "Accuracy and Stability of Numerical
-//! Algorithms", 2nd ed., Theorem 9.3), and with positive pivots Cauchy-Schwarz bounds each entry
-//! of `|L| |D| |L^T|` by the diagonal of `L D L^T`, at most `|J|^2`; that is far below the margin
+//! within a small multiple of `eps |J|^2` of `J^T J - s^2 I`, as Cholesky's is: it is Gaussian
+//! elimination with `U = D L^T`, whose backward error is of the order of `n eps |L| |D| |L^T|`
+//! (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., Theorem 9.3; the products
+//! here are taken in another order, which changes the constant, not the form), and with positive
+//! pivots Cauchy-Schwarz bounds each entry of `|L| |D| |L^T|` by the diagonal of `L D L^T`, at
+//! most about `|J|^2`; that is far below the margin
 //! `(1 - (1 - tolerance)^2) sigma_min^2` wherever the bound is used (`sigma_min >= 2 min_sigma`).
 //!
 //! A step costs a 6 x 6 difference norm and a matrix-vector product (about 110 flops); a
@@ -242,8 +244,8 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 
 /// `a = L D L^T` with `L` unit lower triangular: Cholesky without its square roots (Cholesky's
 /// factor is `L D^(1/2)`), so the six pivots cost a division each and no `sqrt` sits on the
-/// factorisation's dependency chain (a certificate is latency-bound: the square roots were a
-/// third of its time).
+/// factorisation's dependency chain (a certificate is one long chain of dependent operations,
+/// and its time is the chain's length).
 struct Ldl6 {
     /// The strict lower triangle of `L D` (`[i][k] = L_ik D_kk` for `k < i`). Kept unscaled,
     /// so that a pivot's reciprocal enters the next column's sums by one product
