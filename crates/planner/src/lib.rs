@@ -237,8 +237,9 @@ pub struct PlannerSettings {
     pub initial_tolerance: f64,
     /// Accuracy of the per-step `sigma_min`, in `[0, 1)`: a proved lower bound at most
     /// `sigma_tolerance` (relative) below the exact value; the exact value wherever `sigma_min`
-    /// comes within twice `min_sigma` (twice the damping onset when [`Damping`] is on). 0 computes the exact SVD at every step (several times
-    /// slower); see [`StepView::sigma_min`].
+    /// comes within twice `min_sigma` (twice the damping onset when [`Damping`] is on). 0
+    /// computes the exact SVD at every step (several times slower); see
+    /// [`StepView::sigma_min`].
     pub sigma_tolerance: f64,
     /// The pairs of arms `eps_p` and `eps_o` sum over: all (the paper's, O(m^2) per instant) or
     /// the master's with each slave (O(m)).
