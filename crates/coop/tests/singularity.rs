@@ -108,6 +108,28 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
             .map(|j| j.peak_acceleration)
             .fold(0.0, f64::max);
         assert!(accel < 1.5, "peak joint acceleration {accel} rad/s^2");
+        // Where sigma_min sets the damping and the slowing (below twice the onset) it is the
+        // exact value, not a certified bound whose jumps would reach the joint accelerations.
+        // Step k reports each arm's sigma_min where the step began, at step k - 1's q.
+        let onset = settings.damping.unwrap().onset;
+        let mut compared = 0;
+        for (before, step) in steps.iter().zip(&steps[1..]) {
+            for (i, arm) in task.system.arms().iter().enumerate() {
+                let reported = step.sigma_min[i];
+                if reported < 2.0 * onset {
+                    let exact =
+                        coop::planner::ArmStepper::exact_sigma_min(&arm.model, &before.q[i])
+                            .unwrap();
+                    assert!(
+                        (reported - exact).abs() <= 1e-12 * exact.max(1e-9),
+                        "t = {} s: {reported} vs {exact}",
+                        step.t
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 50, "{compared} steps below twice the onset");
     }
 }
 

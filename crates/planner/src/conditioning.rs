@@ -104,8 +104,8 @@ impl SigmaMonitor {
                 return weyl;
             }
             // A new certificate, a sixteenth of the tolerance below the upper bound, so that
-            // Weyl's bound from it lasts for the next steps (a quarter made 19 % more
-            // certificates on the `arm_step` bench's paths); failing that (v has drifted from
+            // Weyl's bound from it lasts for the next steps (a quarter gave 364 certificates
+            // against 305 on the paper example at N = 1000); failing that (v has drifted from
             // the smallest direction, as when two singular values come close), the whole
             // tolerance below it, which is still a valid report and far cheaper than an SVD.
             for fraction in [0.0625, 1.0] {
