@@ -21,7 +21,6 @@ use coop::task::Task;
 use coop_bench::paper;
 use coop_planner::{MetricPairs, Mode, RunSummary};
 use plotters::prelude::*;
-use rayon::prelude::*;
 
 /// The command this binary is run with (written next to the table).
 const COMMAND: &str = "cargo run --release -p coop-bench --bin sweep";
@@ -33,31 +32,50 @@ const EPS_FLOOR: f64 = 1e-16;
 
 /// Step counts and repetitions per plan (the median is reported).
 const SWEEP: [(usize, usize); 5] = [
-    (40, 5),
-    (400, 5),
-    (1000, 5),
-    (10_000, 5),
+    (40, 7),
+    (400, 7),
+    (1000, 7),
+    (10_000, 7),
     (paper::SWEEP_LARGEST, 3),
 ];
 
 /// Arm counts of the ring sweep (`coop generate ring --arms M`), its step count and repetitions.
 const RING_ARMS: [usize; 6] = [2, 3, 4, 8, 16, 64];
 const RING_STEPS: usize = 400;
-const RING_REPETITIONS: usize = 3;
+const RING_REPETITIONS: usize = 5;
 /// Modes of the ring sweep.
 const RING_MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
+/// The smallest N of the spread of time per arm-step over N.
+const SPREAD_FROM: usize = 400;
 
 /// Plans in the parallel-batch measurement, the threads it uses, and its repetitions.
 const BATCH_PLANS: usize = 16;
 const BATCH_THREADS: usize = 2;
 const BATCH_REPETITIONS: usize = 9;
 
+/// The wall times of a row's repetitions.
+#[derive(Clone, Copy, Debug, Default)]
+struct Timing {
+    /// The median.
+    median: Duration,
+    /// The fastest: what the plan costs when nothing else holds up this core; the least moved
+    /// by the other tenants of the machine (see [`interleaved_timings`]).
+    fastest: Duration,
+}
+
 /// One row of the arm-count table.
 struct RingRow {
     arms: usize,
     mode: Mode,
     pairs: MetricPairs,
-    time: Duration,
+    time: Timing,
+}
+
+impl RingRow {
+    /// Time per arm-step (ns) of `time`: the plan's over N steps of M arms.
+    fn arm_step_ns(&self, time: Duration) -> f64 {
+        time.as_secs_f64() * 1e9 / (RING_STEPS * self.arms) as f64
+    }
 }
 
 /// The ring task with `arms` RX-90L, as `coop generate ring --arms M` writes it.
@@ -67,33 +85,44 @@ fn ring(arms: usize) -> Result<Task, Box<dyn Error>> {
     Ok(Task::from_toml_str(&text, &tasks)?)
 }
 
-/// The median time of `repetitions` plans, after one untimed plan.
-fn median_plan_time(
-    task: &Task,
-    steps: usize,
-    mode: Mode,
-    repetitions: usize,
-) -> Result<Duration, Box<dyn Error>> {
-    median_time(repetitions, || {
-        paper::plan_once(task, steps, mode)?;
-        Ok(())
-    })
-}
-
-/// The median wall time of `repetitions` calls of `run`, after one untimed call.
-fn median_time(
-    repetitions: usize,
-    mut run: impl FnMut() -> Result<(), Box<dyn Error>>,
-) -> Result<Duration, Box<dyn Error>> {
-    run()?;
-    let mut times = Vec::with_capacity(repetitions);
-    for _ in 0..repetitions {
-        let start = Instant::now();
-        run()?;
-        times.push(start.elapsed());
+/// The median and the fastest wall time of each cell's plans, measured in rounds: after one untimed plan of
+/// every cell, each round times one plan of every cell that still needs repetitions, so the
+/// repetitions of a cell are spread over the whole measurement. The machine's cores are
+/// shared, and what else runs on them changes within seconds; timing a cell's repetitions back
+/// to back put such a change on one row of the table only (on 2026-12-15 one run of the old
+/// sweep read 413 ns per arm-step at N = 400 and 381 at 10^5, another 279 and 229). While another
+/// tenant holds this core a plan runs up to twice as slow, in spells of some milliseconds, so
+/// medians of a few repetitions still move by tens of percent between runs; the fastest
+/// repetition is the plan's cost with the core to itself.
+fn interleaved_timings<C>(
+    cells: &[C],
+    repetitions: impl Fn(&C) -> usize,
+    mut plan: impl FnMut(&C) -> Result<(), Box<dyn Error>>,
+) -> Result<Vec<Timing>, Box<dyn Error>> {
+    for cell in cells {
+        plan(cell)?;
     }
-    times.sort();
-    Ok(times[times.len() / 2])
+    let rounds = cells.iter().map(&repetitions).max().unwrap_or(0);
+    let mut times: Vec<Vec<Duration>> = vec![Vec::new(); cells.len()];
+    for round in 0..rounds {
+        for (cell, cell_times) in cells.iter().zip(&mut times) {
+            if round < repetitions(cell) {
+                let start = Instant::now();
+                plan(cell)?;
+                cell_times.push(start.elapsed());
+            }
+        }
+    }
+    Ok(times
+        .into_iter()
+        .map(|mut t| {
+            t.sort();
+            Timing {
+                median: t.get(t.len() / 2).copied().unwrap_or_default(),
+                fastest: t.first().copied().unwrap_or_default(),
+            }
+        })
+        .collect())
 }
 
 /// The batch: the paper example at N = 1000 in each mode in turn, `BATCH_PLANS` plans.
@@ -103,7 +132,8 @@ fn batch_plans() -> Vec<(usize, Mode)> {
         .collect()
 }
 
-/// Serial and parallel time of the batch, after checking that both give the same summaries.
+/// Serial and parallel time of the batch (on the pool, the costliest plans first:
+/// `coop::batch`), after checking that both give the same summaries.
 fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
     let plans = batch_plans();
     let run_serial = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
@@ -117,10 +147,13 @@ fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
         .build()?;
     let run_parallel = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
         Ok(pool.install(|| {
-            plans
-                .par_iter()
-                .map(|&(n, mode)| paper::plan_once(task, n, mode))
-                .collect::<Result<_, _>>()
+            coop::batch::map_costliest_first(
+                &plans,
+                |&(n, mode)| coop::batch::plan_cost(n, mode),
+                |&(n, mode)| paper::plan_once(task, n, mode),
+            )
+            .into_iter()
+            .collect::<Result<_, _>>()
         })?)
     };
     if run_serial()? != run_parallel()? {
@@ -144,18 +177,20 @@ fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
 
 fn ring_table(rows: &[RingRow]) -> String {
     let mut out = format!(
-        "| arms M | mode | metric pairs | time per plan (N = {RING_STEPS}) | time per arm-step (ns) |\n\
-         |---:|---|---|---:|---:|\n"
+        "| arms M | mode | metric pairs | time per plan (N = {RING_STEPS}) | \
+         time per arm-step (ns) | fastest (ns) |\n\
+         |---:|---|---|---:|---:|---:|\n"
     );
     for row in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {:.0} |",
+            "| {} | {} | {} | {} | {:.0} | {:.0} |",
             row.arms,
             row.mode,
             row.pairs.as_str(),
-            format_duration(row.time),
-            row.time.as_secs_f64() * 1e9 / (RING_STEPS * row.arms) as f64
+            format_duration(row.time.median),
+            row.arm_step_ns(row.time.median),
+            row.arm_step_ns(row.time.fastest)
         );
     }
     out
@@ -166,74 +201,100 @@ struct Row {
     steps: usize,
     mode: Mode,
     repetitions: usize,
-    /// Median wall time of one plan.
-    time: Duration,
+    /// Wall time of one plan.
+    time: Timing,
     /// Largest eps_p along the plan (m).
     max_eps_p: f64,
 }
 
 impl Row {
-    /// Time per arm-step: the plan's time over N steps of 3 arms.
-    fn arm_step_ns(&self, arms: usize) -> f64 {
-        self.time.as_secs_f64() * 1e9 / (self.steps * arms) as f64
+    /// Time per arm-step (ns) of `time`: the plan's over N steps of `arms` arms.
+    fn arm_step_ns(&self, time: Duration, arms: usize) -> f64 {
+        time.as_secs_f64() * 1e9 / (self.steps * arms) as f64
     }
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
     let task = paper::task();
     let arms = task.system.len();
-    let mut rows = Vec::new();
-    for (steps, repetitions) in SWEEP {
-        for mode in Mode::ALL {
-            // One untimed plan first: warms caches and gives eps_p.
-            let summary = paper::plan_once(&task, steps, mode)?;
-            let mut times = Vec::with_capacity(repetitions);
-            for _ in 0..repetitions {
-                let start = Instant::now();
-                let run = paper::plan_once(&task, steps, mode)?;
-                times.push(start.elapsed());
-                std::hint::black_box(run);
-            }
-            times.sort();
-            let row = Row {
-                steps,
-                mode,
-                repetitions,
-                time: times[times.len() / 2],
-                max_eps_p: summary.metrics.eps_p.max,
-            };
-            eprintln!(
-                "N = {steps:>6} {mode:<11} {} per plan, {:.0} ns per arm-step",
-                format_duration(row.time),
-                row.arm_step_ns(arms)
-            );
-            rows.push(row);
-        }
+    let cells: Vec<(usize, usize, Mode)> = SWEEP
+        .iter()
+        .flat_map(|&(steps, repetitions)| Mode::ALL.map(|mode| (steps, repetitions, mode)))
+        .collect();
+    let mut eps_p = Vec::with_capacity(cells.len());
+    for &(steps, _, mode) in &cells {
+        eps_p.push(paper::plan_once(&task, steps, mode)?.metrics.eps_p.max);
+    }
+    let times = interleaved_timings(
+        &cells,
+        |&(_, repetitions, _)| repetitions,
+        |&(steps, _, mode)| {
+            std::hint::black_box(paper::plan_once(&task, steps, mode)?);
+            Ok(())
+        },
+    )?;
+    let rows: Vec<Row> = cells
+        .iter()
+        .zip(times)
+        .zip(eps_p)
+        .map(|((&(steps, repetitions, mode), time), max_eps_p)| Row {
+            steps,
+            mode,
+            repetitions,
+            time,
+            max_eps_p,
+        })
+        .collect();
+    for row in &rows {
+        eprintln!(
+            "N = {:>6} {:<13} {} per plan, {:.0} ns per arm-step",
+            row.steps,
+            row.mode,
+            format_duration(row.time.median),
+            row.arm_step_ns(row.time.median, arms)
+        );
     }
 
     let table = table(&rows, arms);
     println!("{table}");
 
-    let mut ring_rows = Vec::new();
+    let mut ring_cells = Vec::new();
     for m in RING_ARMS {
-        let mut task = ring(m)?;
+        let ring_task = ring(m)?;
         for pairs in [MetricPairs::All, MetricPairs::Master] {
+            let mut task = ring_task.clone();
             task.settings.metric_pairs = pairs;
             for mode in RING_MODES {
-                let time = median_plan_time(&task, RING_STEPS, mode, RING_REPETITIONS)?;
-                eprintln!(
-                    "ring M = {m:>2} {mode:<11} {:<6} {} per plan",
-                    pairs.as_str(),
-                    format_duration(time)
-                );
-                ring_rows.push(RingRow {
-                    arms: m,
-                    mode,
-                    pairs,
-                    time,
-                });
+                ring_cells.push((m, pairs, mode, task.clone()));
             }
         }
+    }
+    let ring_times = interleaved_timings(
+        &ring_cells,
+        |_| RING_REPETITIONS,
+        |(_, _, mode, task)| {
+            std::hint::black_box(paper::plan_once(task, RING_STEPS, *mode)?);
+            Ok(())
+        },
+    )?;
+    let ring_rows: Vec<RingRow> = ring_cells
+        .iter()
+        .zip(ring_times)
+        .map(|(&(arms, pairs, mode, _), time)| RingRow {
+            arms,
+            mode,
+            pairs,
+            time,
+        })
+        .collect();
+    for row in &ring_rows {
+        eprintln!(
+            "ring M = {:>2} {:<11} {:<6} {} per plan",
+            row.arms,
+            row.mode,
+            row.pairs.as_str(),
+            format_duration(row.time.median)
+        );
     }
     let (serial, parallel) = batch(&task)?;
     let batch_line = format!(
@@ -248,8 +309,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     let ring_table = ring_table(&ring_rows);
     println!("{ring_table}");
 
+    let spread = spread_line(&rows, arms, &ring_rows);
+    println!("{spread}");
+
     let docs = docs_dir();
-    let section = section(&table, arms, &ring_table, &batch_line);
+    let section = section(&table, arms, &ring_table, &spread, &batch_line);
     update_performance_md(&docs.join("performance.md"), &section)?;
     draw(
         &docs.join("sweep-eps-p.svg"),
@@ -265,7 +329,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         "time per plan (s)",
         SeriesLabelPosition::UpperLeft,
         &rows,
-        |row| row.time.as_secs_f64(),
+        |row| row.time.median.as_secs_f64(),
     )?;
     eprintln!(
         "wrote {}, {} and {}",
@@ -297,17 +361,19 @@ fn format_duration(d: Duration) -> String {
 /// The table, as Markdown.
 fn table(rows: &[Row], arms: usize) -> String {
     let mut out = String::from(
-        "| N | mode | time per plan | time per arm-step (ns) | max eps_p (m) | repetitions |\n\
-         |---:|---|---:|---:|---:|---:|\n",
+        "| N | mode | time per plan | time per arm-step (ns) | fastest (ns) | max eps_p (m) | \
+         repetitions |\n\
+         |---:|---|---:|---:|---:|---:|---:|\n",
     );
     for row in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.0} | {:.2e} | {} |",
+            "| {} | {} | {} | {:.0} | {:.0} | {:.2e} | {} |",
             row.steps,
             row.mode,
-            format_duration(row.time),
-            row.arm_step_ns(arms),
+            format_duration(row.time.median),
+            row.arm_step_ns(row.time.median, arms),
+            row.arm_step_ns(row.time.fastest, arms),
             row.max_eps_p,
             row.repetitions
         );
@@ -315,8 +381,75 @@ fn table(rows: &[Row], arms: usize) -> String {
     out
 }
 
+/// Largest over smallest of `values` (NaN for none).
+fn spread(values: impl Iterator<Item = f64>) -> f64 {
+    let (low, high) = values.fold((f64::INFINITY, 0.0_f64), |(low, high), x| {
+        (low.min(x), high.max(x))
+    });
+    if low.is_finite() {
+        high / low
+    } else {
+        f64::NAN
+    }
+}
+
+/// How much the time per arm-step varies over the sweeps, per mode, for the medians and for
+/// the fastest repetitions: from N = 400 up (below, a plan's fixed cost, Step 0, is a large
+/// part of it) and over the ring tasks with master pairs (all pairs are quadratic in m by
+/// definition).
+fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
+    let over_n = |pick: fn(&Timing) -> Duration| -> String {
+        Mode::ALL
+            .iter()
+            .map(|&mode| {
+                let ratio = spread(
+                    rows.iter()
+                        .filter(|r| r.mode == mode && r.steps >= SPREAD_FROM)
+                        .map(|r| r.arm_step_ns(pick(&r.time), arms)),
+                );
+                format!("{mode} {ratio:.2}")
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let over_m = |pick: fn(&Timing) -> Duration| -> String {
+        RING_MODES
+            .iter()
+            .map(|&mode| {
+                let ratio = spread(
+                    ring_rows
+                        .iter()
+                        .filter(|r| r.mode == mode && r.pairs == MetricPairs::Master)
+                        .map(|r| r.arm_step_ns(pick(&r.time))),
+                );
+                format!("{mode} {ratio:.2}")
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "Spread of the time per arm-step (largest over smallest), medians (fastest):\n\
+         \n\
+         - over N = {SPREAD_FROM} to {}: {} ({});\n\
+         - over the ring tasks with master pairs, M = {} to {}: {} ({}).",
+        paper::SWEEP_LARGEST,
+        over_n(|t| t.median),
+        over_n(|t| t.fastest),
+        RING_ARMS[0],
+        RING_ARMS[RING_ARMS.len() - 1],
+        over_m(|t| t.median),
+        over_m(|t| t.fastest),
+    )
+}
+
 /// What goes between the markers.
-fn section(table: &str, arms: usize, ring_table: &str, batch_line: &str) -> String {
+fn section(
+    table: &str,
+    arms: usize,
+    ring_table: &str,
+    spread_line: &str,
+    batch_line: &str,
+) -> String {
     format!(
         "Generated by the sweep binary (`benches/src/bin/sweep.rs`); do not edit by hand.\n\
          \n\
@@ -328,8 +461,9 @@ fn section(table: &str, arms: usize, ring_table: &str, batch_line: &str) -> Stri
          - CPU: `{}`.\n\
          - What: whole plans of the paper's Sec. 4 example ({arms} RX-90L arms,\n  \
          `Task::paper_example()`, Step 0 included, a visitor that does nothing); the median wall\n  \
-         time (`std::time::Instant`) of the repetitions given, after one untimed plan. Time per\n  \
-         arm-step is the time per plan over N x {arms}. These are sweep figures; the criterion\n  \
+         time (`std::time::Instant`) of the repetitions given, after one untimed plan, taken in\n  \
+         rounds (each round times one plan of every row) so that a busy spell of the shared\n  \
+         machine falls on every row alike. Time per arm-step is the time per plan over N x {arms}. These are sweep figures; the criterion\n  \
          benches (`cargo bench -p coop-bench --bench plans`) remain the reference.\n\
          \n\
          {table}\n\
@@ -341,12 +475,14 @@ fn section(table: &str, arms: usize, ring_table: &str, batch_line: &str) -> Stri
          \n\
          Arm count: the ring tasks of `coop generate ring --arms M` (M RX-90L around a round table\n\
          carrying a disc, motion on the disc's centre), N = {RING_STEPS}, the median of\n\
-         {RING_REPETITIONS} plans after one untimed plan; time per arm-step is the time per plan\n\
+         {RING_REPETITIONS} plans after one untimed plan, in rounds as above; time per arm-step is the time per plan\n\
          over N x M. Metric pairs `all` sums eps_p and eps_o over the m (m - 1) / 2 pairs (the\n\
          paper's definition, O(m^2) per instant); `master` over the master's m - 1 pairs\n\
          (`[planner] metric_pairs`).\n\
          \n\
          {ring_table}\n\
+         {spread_line}\n\
+         \n\
          {batch_line}\n",
         utc_date(SystemTime::now()),
         cpu_model()

@@ -8,6 +8,7 @@ pub use coop_grasp as grasp;
 pub use coop_metrics as metrics;
 pub use coop_planner as planner;
 
+pub mod batch;
 pub mod generate;
 pub mod layout;
 pub mod task;

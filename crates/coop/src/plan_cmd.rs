@@ -13,6 +13,7 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use coop::batch;
 use coop::planner::{
     LimitCheck, LimitKind, Mode, PlanError, PlannerSettings, RunSummary, StepView, StepVisitor,
     TimeScaling, Violation, plan,
@@ -374,10 +375,11 @@ pub(crate) fn print(text: &str) -> anyhow::Result<()> {
     }
 }
 
-/// Runs every (N, mode) of `list` in parallel on the current rayon pool; the results come back in
-/// the order of `list`. Each run is independent and deterministic, so the figures (all but the
-/// wall time) and the CSV files are bit-identical to a serial batch. On failure, the error of the
-/// first failing run in `list` order, as a serial batch would report it.
+/// Runs every (N, mode) of `list` in parallel on the current rayon pool, the costliest first
+/// (`coop::batch`); the results come back in the order of `list`. Each run is independent and
+/// deterministic, so the figures (all but the wall time) and the CSV files are bit-identical to a
+/// serial batch. On failure, the error of the first failing run in `list` order, as a serial
+/// batch would report it.
 fn run_batch(
     task: &Task,
     list: &[(usize, Mode)],
@@ -385,12 +387,13 @@ fn run_batch(
     fastest: bool,
     bar: &ProgressBar,
 ) -> anyhow::Result<Vec<RunJson>> {
-    use rayon::prelude::*;
-    list.par_iter()
-        .map(|&(n, mode)| run_one(task, n, mode, out, fastest, bar))
-        .collect::<Vec<_>>()
-        .into_iter()
-        .collect()
+    batch::map_costliest_first(
+        list,
+        |&(n, mode)| batch::plan_cost(n, mode),
+        |&(n, mode)| run_one(task, n, mode, out, fastest, bar),
+    )
+    .into_iter()
+    .collect()
 }
 
 /// Plans `task` with `settings`, feeding `visitor` and a [`LimitCheck`]; returns both.

@@ -1,0 +1,107 @@
+//! Batches of independent runs on rayon's threads, the costliest first.
+//!
+//! A batch of plans mixes cheap and costly runs (an open-loop plan at N = 1000 takes a quarter
+//! of an RK4 one). Rayon's `par_iter` splits the list in halves and each thread works through its
+//! half in order, so a costly run can start last and leave the other threads idle while it
+//! finishes: on the sweep's batch of 16 mixed plans that tail is up to a fifth of the parallel
+//! time on two threads. Handing the runs out one at a time from a list sorted by decreasing cost
+//! (Graham's "longest processing time first" list scheduling, whose makespan is within 4/3 of the
+//! optimum; R. L. Graham, "Bounds on multiprocessing timing anomalies", SIAM J. Appl. Math. 17,
+//! 1969) keeps every thread busy until the last, short, runs.
+
+use coop_planner::Mode;
+use rayon::prelude::*;
+
+/// `f` of every item, run on the current rayon pool (`ThreadPool::install` chooses it), started
+/// in decreasing order of `cost` and handed to the threads one at a time; the results come back
+/// in the order of `items`. Each item runs once, whatever the number of threads, so a
+/// deterministic `f` gives the same results as a serial loop.
+pub fn map_costliest_first<T, R, C, F>(items: &[T], cost: C, f: F) -> Vec<R>
+where
+    T: Sync,
+    R: Send,
+    C: Fn(&T) -> f64,
+    F: Fn(&T) -> R + Sync + Send,
+{
+    let mut order: Vec<usize> = (0..items.len()).collect();
+    // Stable, and total on NaN: equal costs keep the items' order.
+    order.sort_by(|&a, &b| cost(&items[b]).total_cmp(&cost(&items[a])));
+    let mut done: Vec<(usize, R)> = order
+        .into_iter()
+        .par_bridge()
+        .map(|index| (index, f(&items[index])))
+        .collect();
+    done.sort_unstable_by_key(|&(index, _)| index);
+    done.into_iter().map(|(_, result)| result).collect()
+}
+
+/// A rough cost of one plan of `steps` steps in `mode`, in units of an open-loop arm-step, for
+/// ordering batches: the Jacobian solves a step takes (one open loop and closed loop, two RK2,
+/// four RK4; Newton iterates to convergence, usually in two to three). Only the order it gives
+/// matters; the `plans` bench measures the real ratios (`docs/performance.md`).
+pub fn plan_cost(steps: usize, mode: Mode) -> f64 {
+    let per_step = match mode {
+        Mode::OpenLoop | Mode::ClosedLoop => 1.0,
+        Mode::OpenLoopRk2 => 2.0,
+        Mode::OpenLoopRk4 => 4.0,
+        Mode::Newton => 3.0,
+    };
+    (steps as f64 + 1.0) * per_step
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Mutex;
+
+    use super::*;
+
+    #[test]
+    fn results_come_back_in_item_order_on_any_thread_count() {
+        let items: Vec<u64> = (0..40).map(|k| (k * 7919) % 101).collect();
+        let expected: Vec<u64> = items.iter().map(|x| x * x + 1).collect();
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool");
+            let got = pool.install(|| map_costliest_first(&items, |&x| x as f64, |x| x * x + 1));
+            assert_eq!(got, expected, "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn one_thread_starts_the_costliest_first_and_equal_costs_in_item_order() {
+        let items = [
+            (1.0, 'a'),
+            (5.0, 'b'),
+            (3.0, 'c'),
+            (5.0, 'd'),
+            (f64::NAN, 'e'),
+        ];
+        let started = Mutex::new(Vec::new());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            map_costliest_first(
+                &items,
+                |&(cost, _)| cost,
+                |&(_, name)| started.lock().expect("not poisoned").push(name),
+            )
+        });
+        // NaN sorts above every number in total_cmp, so it goes first.
+        assert_eq!(
+            started.into_inner().expect("not poisoned"),
+            ['e', 'b', 'd', 'c', 'a']
+        );
+    }
+
+    #[test]
+    fn plan_cost_orders_modes_by_their_solves_per_step() {
+        assert!(plan_cost(1000, Mode::OpenLoopRk4) > plan_cost(1000, Mode::Newton));
+        assert!(plan_cost(1000, Mode::Newton) > plan_cost(1000, Mode::OpenLoopRk2));
+        assert!(plan_cost(1000, Mode::OpenLoopRk2) > plan_cost(1000, Mode::OpenLoop));
+        assert!(plan_cost(10_000, Mode::OpenLoop) > plan_cost(1000, Mode::OpenLoopRk4));
+    }
+}
