@@ -3,8 +3,8 @@
 //! A batch of plans mixes cheap and costly runs (an open-loop plan at N = 1000 takes a quarter
 //! of an RK4 one). Rayon's `par_iter` splits the list in halves and each thread works through its
 //! half in order, so a costly run can start last and leave the other threads idle while it
-//! finishes: on the sweep's batch of 16 mixed plans that tail is up to a fifth of the parallel
-//! time on two threads. Handing the runs out one at a time from a list sorted by decreasing cost
+//! finishes (on the sweep's batch of 16 mixed plans on two threads, for up to an RK4 plan's
+//! time, a fifth of the batch's). Handing the runs out one at a time from a list sorted by decreasing cost
 //! (Graham's "longest processing time first" list scheduling, whose makespan is within 4/3 of the
 //! optimum; R. L. Graham, "Bounds on multiprocessing timing anomalies", SIAM J. Appl. Math. 17,
 //! 1969) keeps every thread busy until the last, short, runs.

@@ -267,32 +267,53 @@ impl Ldl6 {
 /// The `L D L^T` factors of the symmetric 6 x 6 `a`, read from its lower triangle; `None` when a
 /// pivot is not positive (or NaN): `a` is then not positive definite (Sylvester's law of
 /// inertia: `D` has as many positive entries as `a` has positive eigenvalues).
-#[allow(clippy::needless_range_loop)] // indices as in the formulas
 #[inline(always)]
 fn ldl6(a: &[[f64; 6]; 6]) -> Option<Ldl6> {
     let mut c = [[0.0; 6]; 6];
     let mut inverse_pivot = [0.0; 6];
-    for j in 0..6 {
-        // D_jj = a_jj - sum_k L_jk^2 D_kk = a_jj - sum_k c_jk^2 / D_kk (the latest pivot last,
-        // so the rest of the sum is ready when its reciprocal arrives).
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= c[j][k] * c[j][k] * inverse_pivot[k];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return None;
-        }
-        inverse_pivot[j] = 1.0 / d;
-        for i in j + 1..6 {
-            // c_ij = L_ij D_jj = a_ij - sum_k L_ik L_jk D_kk.
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= c[i][k] * c[j][k] * inverse_pivot[k];
-            }
-            c[i][j] = s;
-        }
+    let positive = ldl6_column::<0>(a, &mut c, &mut inverse_pivot)
+        && ldl6_column::<1>(a, &mut c, &mut inverse_pivot)
+        && ldl6_column::<2>(a, &mut c, &mut inverse_pivot)
+        && ldl6_column::<3>(a, &mut c, &mut inverse_pivot)
+        && ldl6_column::<4>(a, &mut c, &mut inverse_pivot)
+        && ldl6_column::<5>(a, &mut c, &mut inverse_pivot);
+    positive.then_some(Ldl6 { c, inverse_pivot })
+}
+
+/// Column `J` of [`ldl6`]: the pivot `D_JJ` (false when it is not positive) and the column
+/// `c_iJ` below it. `J` is a constant so that every loop has a fixed trip count and the whole
+/// factorisation unrolls into straight-line code with its entries in registers: with `j` a loop
+/// variable LLVM kept the triangular loops rolled, `c` on the stack (cleared by a call to
+/// `memset`), and a certificate took about 1,190 instructions, 720 now (callgrind, the command
+/// of docs/performance.md, paper example at N = 400: `SigmaMonitor::update` less its cost per
+/// step at N = 10^5, over the 278 certificates). The operations and their order are those of
+/// the loop, so the results are the same bit for bit.
+#[allow(clippy::needless_range_loop)] // indices as in the formulas
+#[inline(always)]
+fn ldl6_column<const J: usize>(
+    a: &[[f64; 6]; 6],
+    c: &mut [[f64; 6]; 6],
+    inverse_pivot: &mut [f64; 6],
+) -> bool {
+    // D_JJ = a_JJ - sum_k L_Jk^2 D_kk = a_JJ - sum_k c_Jk^2 / D_kk (the latest pivot last, so
+    // the rest of the sum is ready when its reciprocal arrives).
+    let mut d = a[J][J];
+    for k in 0..J {
+        d -= c[J][k] * c[J][k] * inverse_pivot[k];
     }
-    Some(Ldl6 { c, inverse_pivot })
+    if d.is_nan() || d <= 0.0 {
+        return false;
+    }
+    inverse_pivot[J] = 1.0 / d;
+    for i in J + 1..6 {
+        // c_iJ = L_iJ D_JJ = a_iJ - sum_k L_ik L_Jk D_kk.
+        let mut s = a[i][J];
+        for k in 0..J {
+            s -= c[i][k] * c[J][k] * inverse_pivot[k];
+        }
+        c[i][J] = s;
+    }
+    true
 }
 
 /// Solves `L D L^T x = b` with the factors of [`ldl6`].
