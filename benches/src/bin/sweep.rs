@@ -36,7 +36,7 @@ const SWEEP: [(usize, usize); 5] = [
     (400, 7),
     (1000, 7),
     (10_000, 7),
-    (paper::SWEEP_LARGEST, 3),
+    (paper::SWEEP_LARGEST, 5),
 ];
 
 /// Arm counts of the ring sweep (`coop generate ring --arms M`), its step count and repetitions.
@@ -51,7 +51,7 @@ const SPREAD_FROM: usize = 400;
 /// Plans in the parallel-batch measurement, the threads it uses, and its repetitions.
 const BATCH_PLANS: usize = 16;
 const BATCH_THREADS: usize = 2;
-const BATCH_REPETITIONS: usize = 9;
+const BATCH_REPETITIONS: usize = 15;
 
 /// The wall times of a row's repetitions.
 #[derive(Clone, Copy, Debug, Default)]
@@ -134,7 +134,7 @@ fn batch_plans() -> Vec<(usize, Mode)> {
 
 /// Serial and parallel time of the batch (on the pool, the costliest plans first:
 /// `coop::batch`), after checking that both give the same summaries.
-fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
+fn batch(task: &Task) -> Result<(Timing, Timing), Box<dyn Error>> {
     let plans = batch_plans();
     let run_serial = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
         Ok(plans
@@ -170,9 +170,14 @@ fn batch(task: &Task) -> Result<(Duration, Duration), Box<dyn Error>> {
         std::hint::black_box(run_parallel()?);
         parallel.push(start.elapsed());
     }
-    serial.sort();
-    parallel.sort();
-    Ok((serial[serial.len() / 2], parallel[parallel.len() / 2]))
+    let timing = |mut times: Vec<Duration>| {
+        times.sort();
+        Timing {
+            median: times[times.len() / 2],
+            fastest: times[0],
+        }
+    };
+    Ok((timing(serial), timing(parallel)))
 }
 
 fn ring_table(rows: &[RingRow]) -> String {
@@ -300,10 +305,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     let batch_line = format!(
         "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
          turn), serially {} and on {BATCH_THREADS} rayon threads {} (medians of \
-         {BATCH_REPETITIONS}, the two alternating; same summaries checked): speed-up {:.2}x.",
-        format_duration(serial),
-        format_duration(parallel),
-        serial.as_secs_f64() / parallel.as_secs_f64()
+         {BATCH_REPETITIONS}, the two alternating; same summaries checked): speed-up {:.2}x; \
+         fastest repetitions {} and {}: {:.2}x.",
+        format_duration(serial.median),
+        format_duration(parallel.median),
+        serial.median.as_secs_f64() / parallel.median.as_secs_f64(),
+        format_duration(serial.fastest),
+        format_duration(parallel.fastest),
+        serial.fastest.as_secs_f64() / parallel.fastest.as_secs_f64()
     );
     println!("{batch_line}");
     let ring_table = ring_table(&ring_rows);
