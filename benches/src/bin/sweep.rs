@@ -620,3 +620,53 @@ fn draw(
     root.present()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounds_warm_every_cell_then_time_one_plan_of_each_cell_per_round() {
+        let cells = [('a', 2), ('b', 3), ('c', 1)];
+        let mut calls = Vec::new();
+        let timings = interleaved_timings(
+            &cells,
+            |&(_, repetitions)| repetitions,
+            |&(name, _)| {
+                calls.push(name);
+                Ok(())
+            },
+        )
+        .expect("no plan fails");
+        // Warm-up a b c; round 0: a b c; round 1: a b; round 2: b.
+        assert_eq!(calls, ['a', 'b', 'c', 'a', 'b', 'c', 'a', 'b', 'b']);
+        assert_eq!(timings.len(), cells.len());
+        assert!(timings.iter().all(|t| t.fastest <= t.median));
+    }
+
+    #[test]
+    fn a_failing_plan_stops_the_rounds() {
+        let mut calls = 0;
+        let result = interleaved_timings(
+            &[1, 2],
+            |_| 3,
+            |&cell| {
+                calls += 1;
+                if cell == 2 && calls > 2 {
+                    Err("no".into())
+                } else {
+                    Ok(())
+                }
+            },
+        );
+        assert!(result.is_err());
+        assert_eq!(calls, 4);
+    }
+
+    #[test]
+    fn spread_is_largest_over_smallest() {
+        assert_eq!(spread([2.0, 4.0, 3.0].into_iter()), 2.0);
+        assert_eq!(spread([5.0].into_iter()), 1.0);
+        assert!(spread(std::iter::empty()).is_nan());
+    }
+}
