@@ -1,7 +1,10 @@
 //! The step-count sweep behind `just bench`: plans the paper's Sec. 4 example (three RX-90L
 //! arms) for N in {40, 400, 1000, 10^4, 10^5} in each mode, times each plan with
-//! `std::time::Instant` (the median of a few repetitions), prints a table (N, mode, time per
-//! plan, time per arm-step, max eps_p), writes it into `docs/performance.md` between the lines
+//! `std::time::Instant` (the median and the fastest of a few repetitions, taken in rounds over
+//! the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p), the same
+//! for the ring tasks of `coop generate ring` (M = 2 to 64 arms), the spread of the time per
+//! arm-step over N and over M, and a 2-thread batch against a serial one; writes them into
+//! `docs/performance.md` between the lines
 //! `<!-- sweep:begin -->` and `<!-- sweep:end -->` (appended with a heading if absent) and draws
 //! `docs/sweep-eps-p.svg` and `docs/sweep-time.svg` (log-log).
 //!
@@ -472,8 +475,10 @@ fn section(
          `Task::paper_example()`, Step 0 included, a visitor that does nothing); the median wall\n  \
          time (`std::time::Instant`) of the repetitions given, after one untimed plan, taken in\n  \
          rounds (each round times one plan of every row) so that a busy spell of the shared\n  \
-         machine falls on every row alike. Time per arm-step is the time per plan over N x {arms}. These are sweep figures; the criterion\n  \
-         benches (`cargo bench -p coop-bench --bench plans`) remain the reference.\n\
+         machine falls on every row alike, and the fastest repetition (the plan's cost while\n  \
+         nothing else holds up its core). Time per arm-step is the time per plan over N x {arms}.\n  \
+         These are sweep figures; the criterion benches (`cargo bench -p coop-bench --bench\n  \
+         plans`) remain the reference.\n\
          \n\
          {table}\n\
          ![max eps_p against N, one line per mode](sweep-eps-p.svg)\n\
