@@ -15,9 +15,11 @@
 //! cargo bench -p coop-bench --bench arm_step
 //! ```
 //!
-//! Each of 64 seeded well-conditioned configurations walks a smooth path, as an arm in a plan
-//! does: 200 segments of 0.3 mm and 0.04 deg (the paper example's segments at N = 1000) one
-//! way, then 200 back, and so on; the iterations take the arms in turn.
+//! Each of 64 seeded configurations walks a smooth path, as an arm in a plan does: 200
+//! segments of 0.3 mm and 0.04 deg (the paper example's segments at N = 1000, through eq. (18)'s
+//! adjoint) one way, then 200 back, and so on; the iterations take the arms in turn. The
+//! configurations are the first of the seeded draws whose whole path keeps `sigma_min >= 0.05`
+//! (exact SVD at every step), so the benches time the step away from singularities.
 
 mod common;
 
@@ -57,8 +59,54 @@ fn arm_and_sign(k: usize) -> (usize, f64) {
     (k % CONFIGURATIONS, sign)
 }
 
-fn steppers(model: &ArmModel) -> Vec<ArmStepper<'_>> {
-    fixtures::well_conditioned_configurations(model, CONFIGURATIONS, SEED, SIGMA_MIN)
+/// The open-loop twist of a segment in the tool frame: eq. (18) for a grasp offset as in the
+/// paper example (its adjoint is not the identity).
+fn tool_segment() -> Twist {
+    let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
+    Twist::from_vector6(&(adjoint(&tool_from_grasp) * segment().to_vector6()))
+}
+
+/// The first `CONFIGURATIONS` seeded configurations with `sigma_min >= SIGMA_MIN` whose path
+/// (`LEG` segments of [`tool_segment`], which every mode follows and then retraces) keeps
+/// `sigma_min >= SIGMA_MIN` at every step (exact SVD); prints how many it skipped. Filtering
+/// the start alone (as before 2026-12-15) let a few paths come within 1e-3 of a singularity,
+/// where the conditioning check takes exact SVDs: the benches measured that, not the step
+/// along a well-conditioned path they are for (the PUMA's closed-loop step read 400 ns against
+/// the RX-90L's 250).
+fn configurations(name: &str, model: &ArmModel) -> Vec<Vec<f64>> {
+    let xi = tool_segment();
+    let mut skipped = 0;
+    let mut stays_conditioned = |q: &Vec<f64>| {
+        let Ok((mut arm, _)) = ArmStepper::new(model, q) else {
+            return false;
+        };
+        let stays = (0..LEG).all(|_| {
+            arm.step(&xi).is_ok()
+                && ArmStepper::exact_sigma_min(model, arm.q()).is_ok_and(|s| s >= SIGMA_MIN)
+        });
+        skipped += usize::from(!stays);
+        stays
+    };
+    let kept: Vec<Vec<f64>> =
+        fixtures::well_conditioned_configurations(model, 4 * CONFIGURATIONS, SEED, SIGMA_MIN)
+            .into_iter()
+            .filter(|q| stays_conditioned(q))
+            .take(CONFIGURATIONS)
+            .collect();
+    assert_eq!(
+        kept.len(),
+        CONFIGURATIONS,
+        "too few well-conditioned paths for {name}"
+    );
+    eprintln!(
+        "arm-step/{name}: the first {CONFIGURATIONS} paths that stay at sigma_min >= \
+         {SIGMA_MIN}; {skipped} skipped"
+    );
+    kept
+}
+
+fn steppers<'a>(model: &'a ArmModel, configurations: &[Vec<f64>]) -> Vec<ArmStepper<'a>> {
+    configurations
         .iter()
         .map(|q| {
             ArmStepper::new(model, q)
@@ -77,13 +125,14 @@ fn arm_step(c: &mut Criterion) {
         ("panda", robots::panda()),
     ];
     for (name, model) in arms {
+        let qs = configurations(name, &model);
         let mut group = c.benchmark_group(format!("arm-step/{name}"));
         // A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
         let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
         let eq18 = adjoint(&tool_from_grasp);
         let xi = segment();
 
-        let mut arms = steppers(&model);
+        let mut arms = steppers(&model, &qs);
         let mut k = 0usize;
         group.bench_function("open-loop", |b| {
             b.iter(|| {
@@ -100,10 +149,10 @@ fn arm_step(c: &mut Criterion) {
 
         // Closed loop and Newton: each arm's desired pose moves along the same path (one pose
         // product per step, as eq. 14 in the plan), and the arm follows it.
-        let forward = coop_se3::exp_se3(&segment());
+        let forward = coop_se3::exp_se3(&tool_segment());
         let steps = [forward, forward.inverse()];
         for (name, check) in [("closed-loop", true), ("newton-iteration", false)] {
-            let mut arms = steppers(&model);
+            let mut arms = steppers(&model, &qs);
             let mut targets: Vec<Isometry3<f64>> =
                 arms.iter().map(|a| *a.base_from_tool()).collect();
             let mut k = 0usize;
@@ -126,7 +175,7 @@ fn arm_step(c: &mut Criterion) {
             });
         }
 
-        let mut arms = steppers(&model);
+        let mut arms = steppers(&model, &qs);
         let mut k = 0usize;
         group.bench_function("sigma-min", |b| {
             b.iter(|| {
