@@ -59,11 +59,14 @@ fn arm_and_sign(k: usize) -> (usize, f64) {
     (k % CONFIGURATIONS, sign)
 }
 
-/// The open-loop twist of a segment in the tool frame: eq. (18) for a grasp offset as in the
-/// paper example (its adjoint is not the identity).
+/// A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
+fn tool_from_grasp() -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3)
+}
+
+/// The open-loop twist of a segment in the tool frame (eq. 18).
 fn tool_segment() -> Twist {
-    let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
-    Twist::from_vector6(&(adjoint(&tool_from_grasp) * segment().to_vector6()))
+    Twist::from_vector6(&(adjoint(&tool_from_grasp()) * segment().to_vector6()))
 }
 
 /// The first `CONFIGURATIONS` seeded configurations with `sigma_min >= SIGMA_MIN` whose path
@@ -127,9 +130,7 @@ fn arm_step(c: &mut Criterion) {
     for (name, model) in arms {
         let qs = configurations(name, &model);
         let mut group = c.benchmark_group(format!("arm-step/{name}"));
-        // A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
-        let tool_from_grasp = Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3);
-        let eq18 = adjoint(&tool_from_grasp);
+        let eq18 = adjoint(&tool_from_grasp());
         let xi = segment();
 
         let mut arms = steppers(&model, &qs);

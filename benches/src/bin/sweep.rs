@@ -33,7 +33,7 @@ const END: &str = "<!-- sweep:end -->";
 /// Smallest eps_p drawn (the log axis would otherwise run down to exact zeros).
 const EPS_FLOOR: f64 = 1e-16;
 
-/// Step counts and repetitions per plan (the median is reported).
+/// Step counts and repetitions per plan (the median and the fastest are reported).
 const SWEEP: [(usize, usize); 5] = [
     (40, 7),
     (400, 7),
@@ -88,15 +88,15 @@ fn ring(arms: usize) -> Result<Task, Box<dyn Error>> {
     Ok(Task::from_toml_str(&text, &tasks)?)
 }
 
-/// The median and the fastest wall time of each cell's plans, measured in rounds: after one untimed plan of
-/// every cell, each round times one plan of every cell that still needs repetitions, so the
-/// repetitions of a cell are spread over the whole measurement. The machine's cores are
-/// shared, and what else runs on them changes within seconds; timing a cell's repetitions back
-/// to back put such a change on one row of the table only (on 2026-12-15 one run of the old
-/// sweep read 413 ns per arm-step at N = 400 and 381 at 10^5, another 279 and 229). While another
-/// tenant holds this core a plan runs up to twice as slow, in spells of some milliseconds, so
-/// medians of a few repetitions still move by tens of percent between runs; the fastest
-/// repetition is the plan's cost with the core to itself.
+/// The median and the fastest wall time of each cell's plans, measured in rounds: after one
+/// untimed plan of every cell, each round times one plan of every cell that still needs
+/// repetitions, so the repetitions of a cell are spread over the whole measurement. The
+/// machine's cores are shared, and what else runs on them changes within seconds; timing a
+/// cell's repetitions back to back put such a change on one row of the table only (on
+/// 2026-12-15 one run of the old sweep read 413 ns per arm-step at N = 400 and 381 at 10^5,
+/// another 279 and 229). While another tenant holds this core a plan runs up to about twice as
+/// slow, so medians of a few repetitions still move by tens of percent between runs; the
+/// fastest repetition is the plan's cost with the core to itself.
 fn interleaved_timings<C>(
     cells: &[C],
     repetitions: impl Fn(&C) -> usize,

@@ -1,13 +1,14 @@
 //! Batches of independent runs on rayon's threads, the costliest first.
 //!
-//! A batch of plans mixes cheap and costly runs (an open-loop plan at N = 1000 takes a quarter
-//! of an RK4 one). Rayon's `par_iter` splits the list in halves and each thread works through its
-//! half in order, so a costly run can start last and leave the other threads idle while it
-//! finishes (on the sweep's batch of 16 mixed plans on two threads, for up to an RK4 plan's
-//! time, a fifth of the batch's). Handing the runs out one at a time from a list sorted by decreasing cost
-//! (Graham's "longest processing time first" list scheduling, whose makespan is within 4/3 of the
-//! optimum; R. L. Graham, "Bounds on multiprocessing timing anomalies", SIAM J. Appl. Math. 17,
-//! 1969) keeps every thread busy until the last, short, runs.
+//! A batch of plans mixes cheap and costly runs (an open-loop plan at N = 1000 takes between a
+//! quarter and a third of the time of an RK4 one). Rayon's `par_iter` splits the list in halves
+//! and each thread works through its half in order, so a costly run can start last and leave
+//! the other threads idle while it finishes (on the sweep's batch of 16 mixed plans on two
+//! threads, for up to an RK4 plan's time, a fifth of the batch's). Handing the runs out one at a
+//! time from a list sorted by decreasing cost (Graham's "longest processing time first" list
+//! scheduling, whose makespan is within 4/3 of the optimum; R. L. Graham, "Bounds on
+//! multiprocessing timing anomalies", SIAM J. Appl. Math. 17, 1969) keeps every thread busy
+//! until the last, short, runs.
 
 use coop_planner::Mode;
 use rayon::prelude::*;
@@ -35,10 +36,10 @@ where
     done.into_iter().map(|(_, result)| result).collect()
 }
 
-/// A rough cost of one plan of `steps` steps in `mode`, in units of an open-loop arm-step, for
-/// ordering batches: the Jacobian solves a step takes (one open loop and closed loop, two RK2,
-/// four RK4; Newton iterates to convergence, usually in two to three). Only the order it gives
-/// matters; the `plans` bench measures the real ratios (`docs/performance.md`).
+/// A rough cost of one plan of `steps` steps in `mode`, in units of one open-loop step of the
+/// same task, for ordering batches: the Jacobian solves a step takes (one open loop and closed
+/// loop, two RK2, four RK4; Newton iterates to convergence, usually in two to three). Only the
+/// order it gives matters; the `plans` bench measures the real ratios (`docs/performance.md`).
 pub fn plan_cost(steps: usize, mode: Mode) -> f64 {
     let per_step = match mode {
         Mode::OpenLoop | Mode::ClosedLoop => 1.0,
