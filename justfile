@@ -12,7 +12,7 @@ run:
 bench:
     cargo run --release -p coop-bench --bin sweep
 
-# every criterion bench (kinematics, ik, plans, peer_k); figures in target/criterion/
+# every criterion bench (kinematics, ik, arm_step, arm_split, plans, peer_k); figures in target/criterion/
 bench-all:
     cargo bench -p coop-bench
 

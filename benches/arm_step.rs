@@ -25,10 +25,9 @@ mod common;
 
 use std::hint::black_box;
 
-use coop_bench::fixtures;
-use coop_kinematics::{ArmModel, robots};
-use coop_planner::ArmStepper;
-use coop_se3::{Isometry3, Twist, Vector3, adjoint};
+use coop_bench::paths;
+use coop_kinematics::robots;
+use coop_se3::{Isometry3, Twist, adjoint};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const CONFIGURATIONS: usize = 64;
@@ -38,85 +37,9 @@ const SIGMA_MIN: f64 = 0.05;
 const SIGMA_TOLERANCE: f64 = 0.02;
 const MIN_SIGMA: f64 = 1e-4;
 
-/// A segment's twist of the paper example's size at N = 1000: 0.3 mm and 0.04 deg.
-fn segment() -> Twist {
-    Twist::new(
-        Vector3::new(1.5e-4, -1.5e-4, 2.0e-4),
-        Vector3::new(4.0e-4, 3.0e-4, -4.5e-4),
-    )
-}
-
-/// Segments one way before the path turns back.
-const LEG: usize = 200;
-
 /// The arm iteration `k` moves, and whether it goes forward (+) or back (-) on its path.
 fn arm_and_sign(k: usize) -> (usize, f64) {
-    let sign = if (k / CONFIGURATIONS / LEG).is_multiple_of(2) {
-        1.0
-    } else {
-        -1.0
-    };
-    (k % CONFIGURATIONS, sign)
-}
-
-/// A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
-fn tool_from_grasp() -> Isometry3<f64> {
-    Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3)
-}
-
-/// The open-loop twist of a segment in the tool frame (eq. 18).
-fn tool_segment() -> Twist {
-    Twist::from_vector6(&(adjoint(&tool_from_grasp()) * segment().to_vector6()))
-}
-
-/// The first `CONFIGURATIONS` seeded configurations with `sigma_min >= SIGMA_MIN` whose path
-/// (`LEG` segments of [`tool_segment`], which every mode follows and then retraces) keeps
-/// `sigma_min >= SIGMA_MIN` at every step (exact SVD); prints how many it skipped. Filtering
-/// the start alone (as before 2026-12-15) let a few paths come within 1e-3 of a singularity,
-/// where the conditioning check takes exact SVDs: the benches measured that, not the step
-/// along a well-conditioned path they are for (the PUMA's closed-loop step read 400 ns against
-/// the RX-90L's 250).
-fn configurations(name: &str, model: &ArmModel) -> Vec<Vec<f64>> {
-    let xi = tool_segment();
-    let mut skipped = 0;
-    let mut stays_conditioned = |q: &Vec<f64>| {
-        let Ok((mut arm, _)) = ArmStepper::new(model, q) else {
-            return false;
-        };
-        let stays = (0..LEG).all(|_| {
-            arm.step(&xi).is_ok()
-                && ArmStepper::exact_sigma_min(model, arm.q()).is_ok_and(|s| s >= SIGMA_MIN)
-        });
-        skipped += usize::from(!stays);
-        stays
-    };
-    let kept: Vec<Vec<f64>> =
-        fixtures::well_conditioned_configurations(model, 4 * CONFIGURATIONS, SEED, SIGMA_MIN)
-            .into_iter()
-            .filter(|q| stays_conditioned(q))
-            .take(CONFIGURATIONS)
-            .collect();
-    assert_eq!(
-        kept.len(),
-        CONFIGURATIONS,
-        "too few well-conditioned paths for {name}"
-    );
-    eprintln!(
-        "arm-step/{name}: the first {CONFIGURATIONS} paths that stay at sigma_min >= \
-         {SIGMA_MIN}; {skipped} skipped"
-    );
-    kept
-}
-
-fn steppers<'a>(model: &'a ArmModel, configurations: &[Vec<f64>]) -> Vec<ArmStepper<'a>> {
-    configurations
-        .iter()
-        .map(|q| {
-            ArmStepper::new(model, q)
-                .expect("a well-conditioned configuration")
-                .0
-        })
-        .collect()
+    (k % CONFIGURATIONS, paths::direction(k / CONFIGURATIONS))
 }
 
 fn arm_step(c: &mut Criterion) {
@@ -128,12 +51,16 @@ fn arm_step(c: &mut Criterion) {
         ("panda", robots::panda()),
     ];
     for (name, model) in arms {
-        let qs = configurations(name, &model);
+        let (qs, skipped) = paths::well_conditioned_paths(&model, CONFIGURATIONS, SEED, SIGMA_MIN);
+        eprintln!(
+            "arm-step/{name}: the first {CONFIGURATIONS} paths that stay at sigma_min >= \
+             {SIGMA_MIN}; {skipped} skipped"
+        );
         let mut group = c.benchmark_group(format!("arm-step/{name}"));
-        let eq18 = adjoint(&tool_from_grasp());
-        let xi = segment();
+        let eq18 = adjoint(&paths::tool_from_grasp());
+        let xi = paths::segment();
 
-        let mut arms = steppers(&model, &qs);
+        let mut arms = paths::steppers(&model, &qs);
         let mut k = 0usize;
         group.bench_function("open-loop", |b| {
             b.iter(|| {
@@ -150,10 +77,10 @@ fn arm_step(c: &mut Criterion) {
 
         // Closed loop and Newton: each arm's desired pose moves along the same path (one pose
         // product per step, as eq. 14 in the plan), and the arm follows it.
-        let forward = coop_se3::exp_se3(&tool_segment());
+        let forward = coop_se3::exp_se3(&paths::tool_segment());
         let steps = [forward, forward.inverse()];
         for (name, check) in [("closed-loop", true), ("newton-iteration", false)] {
-            let mut arms = steppers(&model, &qs);
+            let mut arms = paths::steppers(&model, &qs);
             let mut targets: Vec<Isometry3<f64>> =
                 arms.iter().map(|a| *a.base_from_tool()).collect();
             let mut k = 0usize;
@@ -176,7 +103,7 @@ fn arm_step(c: &mut Criterion) {
             });
         }
 
-        let mut arms = steppers(&model, &qs);
+        let mut arms = paths::steppers(&model, &qs);
         let mut k = 0usize;
         group.bench_function("sigma-min", |b| {
             b.iter(|| {

@@ -114,6 +114,107 @@ pub mod fixtures {
     }
 }
 
+/// Arms walking a smooth path, as an arm does in a plan: the fixture of the per-arm step benches
+/// (`arm_step`, `arm_split`).
+pub mod paths {
+    use coop_kinematics::ArmModel;
+    use coop_planner::ArmStepper;
+    use coop_se3::{Isometry3, Twist, Vector3, adjoint};
+
+    use crate::fixtures;
+
+    /// Segments one way before a path turns back.
+    pub const LEG: usize = 200;
+
+    /// A segment's twist of the paper example's size at N = 1000: 0.3 mm and 0.04 deg.
+    pub fn segment() -> Twist {
+        Twist::new(
+            Vector3::new(1.5e-4, -1.5e-4, 2.0e-4),
+            Vector3::new(4.0e-4, 3.0e-4, -4.5e-4),
+        )
+    }
+
+    /// A grasp offset as in the paper example: eq. (18)'s adjoint is not the identity.
+    pub fn tool_from_grasp() -> Isometry3<f64> {
+        Isometry3::new(Vector3::new(0.0, 0.1, 0.05), Vector3::z() * 0.3)
+    }
+
+    /// The open-loop twist of a segment in the tool frame (eq. 18).
+    pub fn tool_segment() -> Twist {
+        Twist::from_vector6(&(adjoint(&tool_from_grasp()) * segment().to_vector6()))
+    }
+
+    /// The first `count` seeded configurations ([`fixtures::well_conditioned_configurations`],
+    /// `seed`, `sigma_min`) whose path (`LEG` segments of [`tool_segment`], which every mode of
+    /// the benches follows and then retraces) keeps `sigma_min >= sigma_min` at every step (exact
+    /// SVD), and how many draws were skipped. Filtering the start alone (as before 2026-12-15)
+    /// let a few paths come within 1e-3 of a singularity, where the conditioning check takes
+    /// exact SVDs: the benches measured that, not the step along a well-conditioned path they
+    /// are for (the PUMA's closed-loop step read 400 ns against the RX-90L's 250).
+    ///
+    /// # Panics
+    ///
+    /// If fewer than `count` of `4 count` draws qualify.
+    pub fn well_conditioned_paths(
+        model: &ArmModel,
+        count: usize,
+        seed: u64,
+        sigma_min: f64,
+    ) -> (Vec<Vec<f64>>, usize) {
+        let xi = tool_segment();
+        let mut skipped = 0;
+        let mut stays_conditioned = |q: &Vec<f64>| {
+            let Ok((mut arm, _)) = ArmStepper::new(model, q) else {
+                return false;
+            };
+            let stays = (0..LEG).all(|_| {
+                arm.step(&xi).is_ok()
+                    && ArmStepper::exact_sigma_min(model, arm.q()).is_ok_and(|s| s >= sigma_min)
+            });
+            skipped += usize::from(!stays);
+            stays
+        };
+        let kept: Vec<Vec<f64>> =
+            fixtures::well_conditioned_configurations(model, 4 * count, seed, sigma_min)
+                .into_iter()
+                .filter(|q| stays_conditioned(q))
+                .take(count)
+                .collect();
+        assert_eq!(
+            kept.len(),
+            count,
+            "too few well-conditioned paths for `{}`",
+            model.name()
+        );
+        (kept, skipped)
+    }
+
+    /// Steppers at `configurations`.
+    ///
+    /// # Panics
+    ///
+    /// If a configuration is not a valid start (not one of [`well_conditioned_paths`]).
+    pub fn steppers<'a>(model: &'a ArmModel, configurations: &[Vec<f64>]) -> Vec<ArmStepper<'a>> {
+        configurations
+            .iter()
+            .map(|q| {
+                ArmStepper::new(model, q)
+                    .expect("a well-conditioned configuration")
+                    .0
+            })
+            .collect()
+    }
+
+    /// Whether step `k` of an arm's walk goes forward (+1) or back (-1): `LEG` of each.
+    pub fn direction(k: usize) -> f64 {
+        if (k / LEG).is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+}
+
 /// The paper's Sec. 4 example (three RX-90L arms carrying one object) as the planner's inputs,
 /// and one whole plan of it: the fixture of the plan benches and of the step-count sweep.
 pub mod paper {
