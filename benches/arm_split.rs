@@ -12,19 +12,13 @@
 
 mod common;
 
-use coop_bench::paths;
+use coop_bench::paths::{self, CONFIGURATIONS, MIN_SIGMA, SEED, SIGMA_MIN, SIGMA_TOLERANCE};
 use coop_kinematics::robots;
 use coop_planner::ArmStepper;
 use coop_se3::{Twist, adjoint};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
 
-const CONFIGURATIONS: usize = 64;
-const SEED: u64 = 0x00C0_0FEE;
-const SIGMA_MIN: f64 = 0.05;
-/// The planner's defaults (`PlannerSettings`).
-const SIGMA_TOLERANCE: f64 = 0.02;
-const MIN_SIGMA: f64 = 1e-4;
 const ARM_COUNTS: [usize; 4] = [4, 16, 64, 256];
 const THREADS: usize = 2;
 

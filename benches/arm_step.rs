@@ -25,17 +25,10 @@ mod common;
 
 use std::hint::black_box;
 
-use coop_bench::paths;
+use coop_bench::paths::{self, CONFIGURATIONS, MIN_SIGMA, SEED, SIGMA_MIN, SIGMA_TOLERANCE};
 use coop_kinematics::robots;
 use coop_se3::{Isometry3, Twist, adjoint};
 use criterion::{Criterion, criterion_group, criterion_main};
-
-const CONFIGURATIONS: usize = 64;
-const SEED: u64 = 0x00C0_0FEE;
-const SIGMA_MIN: f64 = 0.05;
-/// The planner's defaults (`PlannerSettings`).
-const SIGMA_TOLERANCE: f64 = 0.02;
-const MIN_SIGMA: f64 = 1e-4;
 
 /// The arm iteration `k` moves, and whether it goes forward (+) or back (-) on its path.
 fn arm_and_sign(k: usize) -> (usize, f64) {

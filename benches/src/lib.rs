@@ -126,6 +126,19 @@ pub mod paths {
     /// Segments one way before a path turns back.
     pub const LEG: usize = 200;
 
+    /// Arms (distinct paths) of the per-arm benches, the seed they are drawn with, and the
+    /// smallest `sigma_min` along every path.
+    pub const CONFIGURATIONS: usize = 64;
+    /// See [`CONFIGURATIONS`].
+    pub const SEED: u64 = 0x00C0_0FEE;
+    /// See [`CONFIGURATIONS`].
+    pub const SIGMA_MIN: f64 = 0.05;
+    /// The planner's defaults (`PlannerSettings`): the accuracy of `sigma_min` and the
+    /// singularity threshold.
+    pub const SIGMA_TOLERANCE: f64 = 0.02;
+    /// See [`SIGMA_TOLERANCE`].
+    pub const MIN_SIGMA: f64 = 1e-4;
+
     /// A segment's twist of the paper example's size at N = 1000: 0.3 mm and 0.04 deg.
     pub fn segment() -> Twist {
         Twist::new(
@@ -148,9 +161,9 @@ pub mod paths {
     /// `seed`, `sigma_min`) whose path (`LEG` segments of [`tool_segment`], which every mode of
     /// the benches follows and then retraces) keeps `sigma_min >= sigma_min` at every step (exact
     /// SVD), and how many draws were skipped. Filtering the start alone (as before 2026-12-15)
-    /// let a few paths come within 1e-3 of a singularity, where the conditioning check takes
-    /// exact SVDs: the benches measured that, not the step along a well-conditioned path they
-    /// are for (the PUMA's closed-loop step read 400 ns against the RX-90L's 250).
+    /// let a few paths pass near a singularity, where the conditioning check takes exact SVDs:
+    /// the benches measured that, not the step along a well-conditioned path they are for (the
+    /// PUMA's closed-loop step read 400 ns against the RX-90L's 250).
     ///
     /// # Panics
     ///
@@ -211,6 +224,26 @@ pub mod paths {
             1.0
         } else {
             -1.0
+        }
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn the_benches_use_the_planners_default_conditioning_settings() {
+            let defaults = coop_planner::PlannerSettings::default();
+            assert_eq!(SIGMA_TOLERANCE, defaults.sigma_tolerance);
+            assert_eq!(MIN_SIGMA, defaults.min_sigma);
+        }
+
+        #[test]
+        fn a_walk_turns_back_every_leg() {
+            assert_eq!(direction(0), 1.0);
+            assert_eq!(direction(LEG - 1), 1.0);
+            assert_eq!(direction(LEG), -1.0);
+            assert_eq!(direction(2 * LEG), 1.0);
         }
     }
 }
