@@ -115,7 +115,9 @@ fn sample_models() -> Vec<(&'static str, ArmModel)> {
     ]
 }
 
-/// Checks every returned solution of `target`; returns them.
+/// Checks every returned solution of `target`, and that `solve_branch` gives each branch's
+/// solution bit for bit (it finishes the raw solution of that branch alone) and `NoSolution`
+/// for a branch `solve` does not return; returns them.
 fn check_solutions(
     name: &str,
     model: &ArmModel,
@@ -152,6 +154,18 @@ fn check_solutions(
                 solutions[i - 1].branch.index() < solution.branch.index(),
                 "{name}: order"
             );
+        }
+    }
+    for branch in Branch::ALL {
+        match (
+            solutions.iter().find(|s| s.branch == branch),
+            ik.solve_branch(target, branch),
+        ) {
+            (Some(expected), Ok(solution)) => assert_eq!(solution, *expected, "{name}: {branch}"),
+            (None, Err(IkError::NoSolution { .. })) => {}
+            (expected, got) => {
+                panic!("{name}: {branch}: solve has {expected:?}, solve_branch {got:?}")
+            }
         }
     }
     solutions

@@ -54,9 +54,9 @@ pub enum Elbow {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Wrist {
-    /// `sin(q5 - q5_straight) < 0`.
+    /// `sin(q5 - q5_straight) > 0`.
     Flip,
-    /// `sin(q5 - q5_straight) >= 0`.
+    /// `sin(q5 - q5_straight) <= 0`.
     NoFlip,
 }
 
@@ -758,7 +758,7 @@ impl SphericalWristIk {
     /// Errors: [`IkError::NonFiniteTarget`], or [`IkError::Unreachable`] when no configuration
     /// reaches the target (the reason gives the distances).
     pub fn solve(&self, base_from_tool: &Isometry3<f64>) -> Result<Vec<BranchSolution>, IkError> {
-        self.solve_with(base_from_tool, Hints::default())
+        self.solve_with(base_from_tool, Hints::default(), None)
     }
 
     /// The solution of one branch, within the joint limits or not.
@@ -771,11 +771,15 @@ impl SphericalWristIk {
         base_from_tool: &Isometry3<f64>,
         branch: Branch,
     ) -> Result<BranchSolution, IkError> {
-        let mut solutions = self.solve(base_from_tool)?;
-        match solutions.iter().position(|s| s.branch == branch) {
-            Some(k) => Ok(solutions.swap_remove(k)),
+        let mut solutions = self.solve_with(base_from_tool, Hints::default(), Some(branch))?;
+        match solutions.pop() {
+            Some(solution) => Ok(solution),
             None => {
-                let found: Vec<String> = solutions.iter().map(|s| s.branch.to_string()).collect();
+                let found: Vec<String> = self
+                    .solve(base_from_tool)?
+                    .iter()
+                    .map(|s| s.branch.to_string())
+                    .collect();
                 Err(IkError::NoSolution {
                     reason: format!(
                         "in branch {branch}: the target is reached only in branches {}",
@@ -802,7 +806,7 @@ impl SphericalWristIk {
             q1: q_reference[0],
             q4: q_reference[3],
         };
-        let solutions = self.solve_with(base_from_tool, hints)?;
+        let solutions = self.solve_with(base_from_tool, hints, None)?;
         let count = solutions.len();
         let mut best: Option<(f64, BranchSolution)> = None;
         for solution in solutions {
@@ -853,10 +857,16 @@ impl SphericalWristIk {
         }
     }
 
+    /// The solutions of `solve`, or with `only` those of that branch (none or one): a solution's
+    /// label is read off its raw configuration (wrapped into the limits) before the residual is
+    /// measured, which is the
+    /// costly part ([`finish`](Self::finish) keeps the label), so the other branches cost only
+    /// their subproblems.
     fn solve_with(
         &self,
         base_from_tool: &Isometry3<f64>,
         hints: Hints,
+        only: Option<Branch>,
     ) -> Result<Vec<BranchSolution>, IkError> {
         let finite = base_from_tool
             .translation
@@ -871,8 +881,13 @@ impl SphericalWristIk {
 
         let mut ws = ArmWorkspace::new(&self.model);
         let mut solutions: Vec<BranchSolution> = Vec::with_capacity(raw.len());
-        for (q, singular) in raw {
-            let solution = self.finish(&mut ws, base_from_tool, q, !singular);
+        for (mut q, singular) in raw {
+            self.wrap_into_limits(&mut q);
+            let branch = self.branch_of(&q);
+            if only.is_some_and(|wanted| wanted != branch) {
+                continue;
+            }
+            let solution = self.finish(&mut ws, base_from_tool, q, branch, !singular);
             match solutions.iter_mut().find(|s| s.branch == solution.branch) {
                 // Two solutions with one label: they coincide (a singularity); keep the better.
                 Some(existing) => {
@@ -993,37 +1008,40 @@ impl SphericalWristIk {
         Ok(raw)
     }
 
-    /// Wraps, measures (and if needed and allowed, polishes) and labels one raw solution.
+    /// Measures (and if needed and allowed, polishes) one raw solution, wrapped into the limits,
+    /// of label `branch` (its [`branch_of`](Self::branch_of)). A polishing step that would change
+    /// the label is refused: that only happens within rounding of a singularity, where two
+    /// branches meet, and the label must stay the one [`solve_branch`](Self::solve_branch)
+    /// picked the raw solution by. So the returned `q` has label `branch`, and its residual is
+    /// that of `q` as returned (wrapped).
     fn finish(
         &self,
         ws: &mut ArmWorkspace,
         target: &Isometry3<f64>,
-        raw: [f64; 6],
+        wrapped: [f64; 6],
+        branch: Branch,
         polish: bool,
     ) -> BranchSolution {
-        let mut q = raw;
-        self.wrap_into_limits(&mut q);
+        let mut q = wrapped;
         let mut residual = self.residual(ws, &q, target);
         let mut steps = 0;
         while polish && residual > POLISH_ABOVE && steps < 2 {
             steps += 1;
-            let Some(trial) = self.newton_step(ws, &q, target) else {
+            let Some(mut trial) = self.newton_step(ws, &q, target) else {
                 break;
             };
+            self.wrap_into_limits(&mut trial);
             let trial_residual = self.residual(ws, &trial, target);
-            if trial_residual < residual {
+            if trial_residual < residual && self.branch_of(&trial) == branch {
                 q = trial;
                 residual = trial_residual;
             } else {
                 break;
             }
         }
-        if steps > 0 {
-            self.wrap_into_limits(&mut q);
-        }
         BranchSolution {
             q,
-            branch: self.branch_of(&q),
+            branch,
             residual,
             within_limits: self.model.within_limits(&q),
         }
