@@ -42,6 +42,8 @@
 
 use coop_se3::{Matrix6, Vector6};
 
+use crate::jacobi_svd::smallest_singular;
+
 /// Tracks one arm's smallest singular value of its body Jacobian.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SigmaMonitor {
@@ -139,36 +141,19 @@ impl SigmaMonitor {
     }
 }
 
-/// The exact smallest singular value (fixed-size SVD, no allocation); NaN for a matrix with a
-/// non-finite entry.
+/// The exact smallest singular value (no allocation); NaN for a matrix with a non-finite entry.
+#[inline(never)]
 pub(crate) fn exact(j: &Matrix6<f64>) -> f64 {
-    const MAX_ITERATIONS: usize = 1000;
-    if !j.iter().all(|x| x.is_finite()) {
-        return f64::NAN;
-    }
-    // Singular values only: no vectors to accumulate.
-    j.try_svd_unordered(false, false, f64::EPSILON, MAX_ITERATIONS)
-        .map_or(f64::NAN, |svd| svd.singular_values.min())
+    smallest_singular(j).map_or(f64::NAN, |(sigma, _)| sigma)
 }
 
-/// The exact smallest singular value and its unit right singular vector. The SVD's iterations
-/// are capped: nalgebra's default is unbounded, and a NaN entry would never converge.
+/// The exact smallest singular value and its unit right singular vector
+/// ([`smallest_singular`]: a pivoted QR and one-sided Jacobi). Out of line, so that the code
+/// of [`SigmaMonitor::update`], which runs every step, keeps only the cheap paths inline: this
+/// one runs at the start and near singularities.
+#[inline(never)]
 fn exact_with_vector(j: &Matrix6<f64>) -> (f64, Vector6<f64>) {
-    const MAX_ITERATIONS: usize = 1000;
-    if !j.iter().all(|x| x.is_finite()) {
-        return (f64::NAN, Vector6::x());
-    }
-    match j.try_svd_unordered(false, true, f64::EPSILON, MAX_ITERATIONS) {
-        Some(svd) => {
-            let k = svd.singular_values.imin();
-            let v = match svd.v_t {
-                Some(v_t) => v_t.row(k).transpose(),
-                None => Vector6::x(),
-            };
-            (svd.singular_values[k], v)
-        }
-        None => (f64::NAN, Vector6::x()),
-    }
+    smallest_singular(j).unwrap_or((f64::NAN, Vector6::x()))
 }
 
 /// The 36 entries of `m`, column by column (nalgebra's storage order).
@@ -408,12 +393,15 @@ mod tests {
         let a = Matrix6::from_diagonal(&Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 0.1));
         let b = Matrix6::from_diagonal(&Vector6::new(0.2, 2.0, 3.0, 4.0, 5.0, 6.0));
         let (mut monitor, sigma) = SigmaMonitor::new(&a);
-        assert_eq!(sigma, 0.1);
-        assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
+        assert_eq!(sigma, exact(&a));
+        assert!((sigma - 0.1).abs() <= 1e-16, "{sigma}");
+        let exact_b = exact(&b);
+        assert!((exact_b - 0.2).abs() <= 1e-16, "{exact_b}");
+        assert_eq!(monitor.update(&b, 0.02, 1e-4), exact_b);
         // From there the cheap bounds work on b's neighbours: v was renewed. On b itself
         // Weyl's bound (distance 0) is the exact value again; 5 % away it is too loose, and a
         // certificate a sixteenth of the tolerance below |J v| = 0.21 is proved instead.
-        assert_eq!(monitor.update(&b, 0.02, 1e-4), 0.2);
+        assert_eq!(monitor.update(&b, 0.02, 1e-4), exact_b);
         let mut b2 = b;
         b2[(0, 0)] = 0.21;
         let reported = monitor.update(&b2, 0.02, 1e-4);

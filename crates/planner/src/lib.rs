@@ -60,6 +60,7 @@
 
 mod arm;
 mod conditioning;
+mod jacobi_svd;
 mod timing;
 
 use std::fmt;
