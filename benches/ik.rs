@@ -30,17 +30,17 @@ const SIGMA_MIN: f64 = 0.05;
 /// Largest distance per joint of the numeric IK's seed from the solution (rad).
 const PERTURBATION: f64 = 0.1;
 
-struct Arm {
+struct Arm<'m> {
     label: &'static str,
-    model: ArmModel,
-    ik: SphericalWristIk,
+    model: &'m ArmModel,
+    ik: SphericalWristIk<'m>,
     targets: Vec<Target>,
 }
 
-impl Arm {
-    fn new(label: &'static str, model: ArmModel) -> Self {
-        let ik = SphericalWristIk::new(&model).expect("a spherical-wrist arm");
-        let targets = ik_targets::targets(&model, TARGETS, SEED, SIGMA_MIN, PERTURBATION);
+impl<'m> Arm<'m> {
+    fn new(label: &'static str, model: &'m ArmModel) -> Self {
+        let ik = SphericalWristIk::new(model).expect("a spherical-wrist arm");
+        let targets = ik_targets::targets(model, TARGETS, SEED, SIGMA_MIN, PERTURBATION);
         let arm = Self {
             label,
             model,
@@ -53,10 +53,13 @@ impl Arm {
 
     /// Every target is solved by each solver (else the bench would time error paths).
     fn check_solvers_converge(&self) {
-        let mut ws = ArmWorkspace::new(&self.model);
+        let mut ws = ArmWorkspace::new(self.model);
         for target in &self.targets {
             let solutions = self.ik.solve(&target.base_from_tool).expect("reachable");
             assert!(!solutions.is_empty());
+            self.ik
+                .solve_branch(&target.base_from_tool, self.ik.branch_of(&target.q))
+                .expect("the branch of the target's configuration");
             self.ik
                 .solve_nearest(&target.base_from_tool, &target.seed)
                 .expect("a solution within the limits");
@@ -73,11 +76,15 @@ impl Arm {
     }
 }
 
-fn arms() -> [Arm; 2] {
-    [
-        Arm::new("rx90l", robots::rx90l()),
-        Arm::new("puma560", robots::puma560()),
-    ]
+fn models() -> [(&'static str, ArmModel); 2] {
+    [("rx90l", robots::rx90l()), ("puma560", robots::puma560())]
+}
+
+fn arms<'m>(models: &'m [(&'static str, ArmModel)]) -> Vec<Arm<'m>> {
+    models
+        .iter()
+        .map(|(label, model)| Arm::new(label, model))
+        .collect()
 }
 
 /// A closure that returns the next target of `targets` (cyclically) at each call.
@@ -91,10 +98,21 @@ fn cycling<'a>(targets: &'a [Target]) -> impl FnMut() -> &'a Target {
 
 fn closed_form(c: &mut Criterion) {
     let mut group = c.benchmark_group("ik_closed_form");
-    for arm in &arms() {
+    let models = models();
+    for arm in &arms(&models) {
         let mut next = cycling(&arm.targets);
         group.bench_function(format!("solve/{}", arm.label), |b| {
             b.iter(|| arm.ik.solve(black_box(&next().base_from_tool)))
+        });
+        // The branch of the target's configuration: what a plan's Step 0 solves per arm.
+        let branches: Vec<_> = arm.targets.iter().map(|t| arm.ik.branch_of(&t.q)).collect();
+        let mut i = 0;
+        group.bench_function(format!("solve_branch/{}", arm.label), |b| {
+            b.iter(|| {
+                i = (i + 1) & (TARGETS - 1);
+                arm.ik
+                    .solve_branch(black_box(&arm.targets[i].base_from_tool), branches[i])
+            })
         });
         let mut next = cycling(&arm.targets);
         group.bench_function(format!("solve_nearest/{}", arm.label), |b| {
@@ -111,8 +129,9 @@ fn closed_form(c: &mut Criterion) {
 fn numeric(c: &mut Criterion) {
     let mut group = c.benchmark_group("ik_numeric");
     let settings = IkSettings::default();
-    for arm in &arms() {
-        let mut ws = ArmWorkspace::new(&arm.model);
+    let models = models();
+    for arm in &arms(&models) {
+        let mut ws = ArmWorkspace::new(arm.model);
         let mut next = cycling(&arm.targets);
         group.bench_function(format!("solve_ik/{}", arm.label), |b| {
             b.iter(|| {

@@ -475,7 +475,8 @@ fn puma560_branches_match_corke_ikine_a_letters() {
 #[test]
 fn front_reaching_arms_are_right_and_elbow_up_is_above() {
     // RX-90L: upper arm leaning forward, forearm bent down to the front: elbow above the line.
-    let ik = SphericalWristIk::new(&robots::rx90l()).unwrap();
+    let model = robots::rx90l();
+    let ik = SphericalWristIk::new(&model).unwrap();
     assert_eq!(
         ik.branch_of(&[0.0, 0.3, 1.2, 0.1, 0.5, 0.0]).to_string(),
         "right-up-flip"
@@ -490,7 +491,8 @@ fn front_reaching_arms_are_right_and_elbow_up_is_above() {
         "left-up-flip"
     );
     // PUMA 560: Corke's qn (upper arm 45 deg up, forearm bent down) and qz (forearm up).
-    let ik = SphericalWristIk::new(&robots::puma560()).unwrap();
+    let model = robots::puma560();
+    let ik = SphericalWristIk::new(&model).unwrap();
     assert_eq!(
         ik.branch_of(&[0.0, PI / 4.0, -PI, 0.0, PI / 4.0, 0.0])
             .to_string(),
@@ -685,7 +687,8 @@ fn unreachable_and_non_finite_targets() {
         ));
     }
     // PUMA 560: the wrist centre on axis 1 is in reach of joint 3 but not of the shoulder offset.
-    let ik = SphericalWristIk::new(&robots::puma560()).unwrap();
+    let model = robots::puma560();
+    let ik = SphericalWristIk::new(&model).unwrap();
     match ik.solve(&Isometry3::translation(0.0, 0.0, 0.3)) {
         Err(IkError::Unreachable { reason }) => {
             assert!(reason.contains("joints 1 and 2"), "{reason}")

@@ -723,13 +723,17 @@ fn initial_configurations(
                 .check_joint_vector(q)
                 .map_err(|e| unreachable(e.to_string()))?;
         }
+        // The residual of the closed form's branch solution is the one measured below (the same
+        // function of the same q and target); the other cases measure it there.
+        let mut known_residual = None;
         let q: Joints = match (how, closed_form) {
-            (InitialConfiguration::Branch(branch), Ok(ik)) => ik
-                .solve_branch(&target, *branch)
-                .map_err(|e| unreachable(e.to_string()))?
-                .q
-                .into_iter()
-                .collect(),
+            (InitialConfiguration::Branch(branch), Ok(ik)) => {
+                let solution = ik
+                    .solve_branch(&target, *branch)
+                    .map_err(|e| unreachable(e.to_string()))?;
+                known_residual = Some(solution.residual);
+                solution.q.into_iter().collect()
+            }
             (InitialConfiguration::Branch(branch), Err(e)) => {
                 return Err(unreachable(format!("branch {branch} asked, but {e}")));
             }
@@ -763,9 +767,12 @@ fn initial_configurations(
                 q.iter().copied().collect()
             }
         };
-        let residual = model
-            .pose_residual(&mut ws, &q, &target)
-            .map_err(|e| unreachable(e.to_string()))?;
+        let residual = match known_residual {
+            Some(residual) => residual,
+            None => model
+                .pose_residual(&mut ws, &q, &target)
+                .map_err(|e| unreachable(e.to_string()))?,
+        };
         if residual > settings.initial_tolerance {
             return Err(unreachable(format!("IK residual {residual:.3e}")));
         }

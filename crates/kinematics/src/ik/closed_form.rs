@@ -508,8 +508,11 @@ struct Hints {
 /// assert_eq!(nearest.branch, branch);
 /// ```
 #[derive(Clone, Debug)]
-pub struct SphericalWristIk {
-    model: ArmModel,
+pub struct SphericalWristIk<'m> {
+    /// Borrowed, as `coop_planner::ArmStepper` borrows it: a solver is often built for one
+    /// solve (each plan's Step 0), and a copy of the model cost more than the solve's
+    /// subproblems.
+    model: &'m ArmModel,
     axes: [Axis; 6],
     /// Home tool pose `M` as rotation and translation.
     home_r: Matrix3<f64>,
@@ -524,10 +527,10 @@ pub struct SphericalWristIk {
     length_scale: f64,
 }
 
-impl SphericalWristIk {
+impl<'m> SphericalWristIk<'m> {
     /// Precomputes the closed form for `model`, or [`IkError::NotApplicable`] naming the first
     /// condition (see [`SphericalWristIk`]) the arm fails.
-    pub fn new(model: &ArmModel) -> Result<Self, IkError> {
+    pub fn new(model: &'m ArmModel) -> Result<Self, IkError> {
         let not_applicable = |reason: String| IkError::NotApplicable { reason };
         if model.dof() != 6 {
             return Err(not_applicable(format!(
@@ -665,7 +668,7 @@ impl SphericalWristIk {
         let normal6 = w6.cross(&base[least]).normalize();
 
         Ok(Self {
-            model: model.clone(),
+            model,
             axes,
             home_r,
             home_t,
@@ -680,8 +683,8 @@ impl SphericalWristIk {
     }
 
     /// The model this solver was built from.
-    pub fn model(&self) -> &ArmModel {
-        &self.model
+    pub fn model(&self) -> &'m ArmModel {
+        self.model
     }
 
     /// The shoulder point `s`, where axes 1 and 2 meet (base frame; it does not move).
@@ -879,7 +882,7 @@ impl SphericalWristIk {
         }
         let raw = self.raw_solutions(base_from_tool, hints)?;
 
-        let mut ws = ArmWorkspace::new(&self.model);
+        let mut ws = ArmWorkspace::new(self.model);
         let mut solutions: Vec<BranchSolution> = Vec::with_capacity(raw.len());
         for (mut q, singular) in raw {
             self.wrap_into_limits(&mut q);
