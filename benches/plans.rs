@@ -2,6 +2,9 @@
 //! N in {40, 400, 1000, 10^4} and each mode (open-loop, closed-loop, newton). Each iteration is
 //! one `coop_planner::plan` call, Step 0 (the initial IK) included, with a visitor that does
 //! nothing. N = 10^5 is only in the sweep (`just bench`), too slow for criterion's sampling.
+//! `plan/N=1/open-loop` is the part of a plan's cost that does not grow with N: Step 0 (each
+//! arm's closed-form IK, forward kinematics and starting SVD), one instant, and the summary's
+//! SVD of each arm.
 //!
 //! ```text
 //! cargo bench -p coop-bench --bench plans
@@ -39,6 +42,12 @@ fn plans(c: &mut Criterion) {
         }
         group.finish();
     }
+    let mut group = c.benchmark_group("plan/N=1");
+    paper::plan_once(&task, 1, Mode::OpenLoop).expect("the paper example plans");
+    group.bench_function(BenchmarkId::from_parameter(Mode::OpenLoop), |b| {
+        b.iter(|| paper::plan_once(&task, black_box(1), Mode::OpenLoop))
+    });
+    group.finish();
 }
 
 criterion_group! {
