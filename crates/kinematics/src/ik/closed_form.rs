@@ -27,6 +27,21 @@ const REACH_TOL: f64 = 1e-9;
 const SINGULAR_TOL: f64 = 1e-11;
 /// Residual above which the closed-form result is polished by Newton steps.
 const POLISH_ABOVE: f64 = 1e-12;
+/// A label value (see [`SphericalWristIk::branch_of`]; relative to the arm's size squared for
+/// the shoulder and elbow values) beyond which its sign is taken as settled while a raw
+/// solution is built: the label of the wrapped solution is the same function at angles a
+/// multiple of `2 pi` away, which rounding moves by about `1e-15` (and polishing, which
+/// follows, may not change a label).
+const LABEL_MARGIN: f64 = 1e-9;
+
+/// The wrist label of the value `sin(q5 - q5_straight)`.
+fn wrist_label(value: f64) -> Wrist {
+    if value <= 0.0 {
+        Wrist::NoFlip
+    } else {
+        Wrist::Flip
+    }
+}
 
 /// Which side of the shoulder the wrist centre is on (see [`SphericalWristIk`] for the exact
 /// definition). On an arm without shoulder offset, `Right` reaches to the front of link 1 and
@@ -726,33 +741,53 @@ impl<'m> SphericalWristIk<'m> {
             "branch_of needs 6 joint values, got {}",
             q.len()
         );
-        let [a1, a2, a3, ..] = &self.axes;
-        let s = self.shoulder;
-        // Joint 1 and joint 2 turn everything about s: f(q) . (c(q) - s) is
-        // sigma_f (w1 x w2) . R2 (c3 - s) and the elbow product only depends on q3.
-        let c3 = a3.apply(q[2], &self.wrist) - s;
-        let shoulder_value = self.sigma_front * a1.w.cross(&a2.w).dot(&(a2.rotation(q[1]) * c3));
-        let (shoulder, shoulder_sign) = if shoulder_value >= 0.0 {
-            (Shoulder::Right, 1.0)
+        let [_, a2, a3, ..] = &self.axes;
+        let c3 = a3.apply(q[2], &self.wrist) - self.shoulder;
+        let (shoulder_value, elbow_value) = self.arm_label_values(&a2.rotation(q[1]), &c3);
+        let shoulder = if shoulder_value >= 0.0 {
+            Shoulder::Right
         } else {
-            (Shoulder::Left, -1.0)
+            Shoulder::Left
         };
-        let elbow_value = shoulder_sign * self.sigma_elbow * a3.w.dot(&(a3.p - s).cross(&c3));
         let elbow = if elbow_value >= 0.0 {
             Elbow::Up
         } else {
             Elbow::Down
         };
-        let wrist = if (q[4] - self.q5_straight).sin() <= 0.0 {
-            Wrist::NoFlip
-        } else {
-            Wrist::Flip
-        };
         Branch {
             shoulder,
             elbow,
-            wrist,
+            wrist: wrist_label((q[4] - self.q5_straight).sin()),
         }
+    }
+
+    /// The values whose signs are the shoulder and elbow labels of [`branch_of`](Self::branch_of),
+    /// from `R2(q2)` and `c3 = R3(q3) (c - p3) + p3 - s` (the wrist centre relative to the
+    /// shoulder point before joints 1 and 2 turn it).
+    fn arm_label_values(&self, r2: &Matrix3<f64>, c3: &Vector3<f64>) -> (f64, f64) {
+        let [a1, a2, a3, ..] = &self.axes;
+        // Joint 1 and joint 2 turn everything about s: f(q) . (c(q) - s) is
+        // sigma_f (w1 x w2) . R2 (c3 - s) and the elbow product only depends on q3.
+        let shoulder_value = self.sigma_front * a1.w.cross(&a2.w).dot(&(r2 * c3));
+        let shoulder_sign = if shoulder_value >= 0.0 { 1.0 } else { -1.0 };
+        let elbow_value =
+            shoulder_sign * self.sigma_elbow * a3.w.dot(&(a3.p - self.shoulder).cross(c3));
+        (shoulder_value, elbow_value)
+    }
+
+    /// Whether a solution with these `R2(q2)` and `c3` has, beyond [`LABEL_MARGIN`] (relative
+    /// to the arm's size squared), a shoulder or elbow label other than `wanted`'s.
+    fn clearly_not_arm_branch(&self, r2: &Matrix3<f64>, c3: &Vector3<f64>, wanted: Branch) -> bool {
+        let (shoulder_value, elbow_value) = self.arm_label_values(r2, c3);
+        let margin = LABEL_MARGIN * self.length_scale * self.length_scale;
+        let shoulder_right = shoulder_value >= 0.0;
+        if shoulder_value.abs() > margin && shoulder_right != (wanted.shoulder == Shoulder::Right) {
+            return true;
+        }
+        // The elbow value's sign follows the shoulder's: only a clear shoulder decides it.
+        shoulder_value.abs() > margin
+            && elbow_value.abs() > margin
+            && (elbow_value >= 0.0) != (wanted.elbow == Elbow::Up)
     }
 
     /// Every solution for `base_from_tool` (up to 8, one per branch, in the order of
@@ -880,7 +915,7 @@ impl<'m> SphericalWristIk<'m> {
         if !finite {
             return Err(IkError::NonFiniteTarget);
         }
-        let raw = self.raw_solutions(base_from_tool, hints)?;
+        let raw = self.raw_solutions(base_from_tool, hints, only)?;
 
         let mut ws = ArmWorkspace::new(self.model);
         let mut solutions: Vec<BranchSolution> = Vec::with_capacity(raw.len());
@@ -906,11 +941,18 @@ impl<'m> SphericalWristIk<'m> {
     }
 
     /// The unwrapped subproblem solutions (up to 8), each with `true` when a free joint was set
-    /// to its hint (a singular solution, not to be polished).
+    /// to its hint (a singular solution, not to be polished). With `only`, the solutions whose
+    /// label clearly differs are left out as soon as it is known (the shoulder and elbow labels
+    /// after step 3, the wrist label after step 4), so that the wrist of the other branches is
+    /// not solved; "clearly" is a margin far above the rounding by which
+    /// [`branch_of`](Self::branch_of) of the wrapped solution can differ, so the solutions kept
+    /// include every one that [`solve_with`](Self::solve_with) would label `only`. When that
+    /// leaves none, the result is empty, not an error.
     fn raw_solutions(
         &self,
         target: &Isometry3<f64>,
         hints: Hints,
+        only: Option<Branch>,
     ) -> Result<Vec<([f64; 6], bool)>, IkError> {
         let [a1, a2, a3, a4, a5, a6] = &self.axes;
         let s = self.shoulder;
@@ -951,6 +993,9 @@ impl<'m> SphericalWristIk<'m> {
         let q3s = [theta0 - phi, theta0 + phi];
 
         let mut raw = Vec::with_capacity(8);
+        // Whether `only` left out a solution (then no solution left is no error here: the
+        // caller tells apart an unreachable target from a missing branch).
+        let mut pruned = false;
         let mut shortfall = f64::INFINITY;
         let mut orientation_shortfall = f64::INFINITY;
         let on_axis1 = a1.distance_to(&wrist_target) <= SINGULAR_TOL * scale;
@@ -968,8 +1013,15 @@ impl<'m> SphericalWristIk<'m> {
             let r3 = a3.rotation(q3);
             for (q1, q2) in shoulder.solutions {
                 let q1 = if on_axis1 { hints.q1 } else { q1 };
+                let r2 = a2.rotation(q2);
+                if let Some(wanted) = only
+                    && self.clearly_not_arm_branch(&r2, &u, wanted)
+                {
+                    pruned = true;
+                    continue;
+                }
                 // Step 4: the wrist rotation R = (R1 R2 R3)^T (T M^-1).
-                let r123 = a1.rotation(q1) * a2.rotation(q2) * r3;
+                let r123 = a1.rotation(q1) * r2 * r3;
                 let r = r123.transpose() * tm_r;
                 let v6 = r * a6.w;
                 let wrist = match subproblem2(&a4.w, &a5.w, &a6.w, &v6, 2.0 * REACH_TOL) {
@@ -987,13 +1039,20 @@ impl<'m> SphericalWristIk<'m> {
                     } else {
                         (q4, q5)
                     };
+                    if let Some(wanted) = only {
+                        let value = (q5 - self.q5_straight).sin();
+                        if value.abs() > LABEL_MARGIN && wrist_label(value) != wanted.wrist {
+                            pruned = true;
+                            continue;
+                        }
+                    }
                     let r6 = (a4.rotation(q4) * a5.rotation(q5)).transpose() * r;
                     let q6 = subproblem1(&a6.w, &self.normal6, &(r6 * self.normal6));
                     raw.push(([q1, q2, q3, q4, q5, q6], on_axis1 || singular));
                 }
             }
         }
-        if raw.is_empty() {
+        if raw.is_empty() && !pruned {
             let reason = if shortfall.is_finite() {
                 format!(
                     "joints 1 and 2 cannot bring the wrist centre to ({:.4}, {:.4}, {:.4}) with \
