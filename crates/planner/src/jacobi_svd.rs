@@ -52,7 +52,12 @@ pub(crate) fn smallest_singular(j: &Matrix6<f64>) -> Option<(f64, Vector6<f64>)>
     if !j.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let Some((sigma, x, permutation)) = jacobi(j) else {
+    let Some(Converged {
+        sigma,
+        x,
+        permutation,
+    }) = jacobi(j)
+    else {
         return nalgebra_smallest(j);
     };
     let k = (1..6).fold(0, |k, i| if sigma[i] < sigma[k] { i } else { k });
@@ -83,19 +88,30 @@ pub(crate) fn singular_values(j: &Matrix6<f64>) -> Option<[f64; 6]> {
     if !j.iter().all(|x| x.is_finite()) {
         return None;
     }
-    jacobi(j).map(|(sigma, _, _)| sigma)
+    jacobi(j).map(|converged| converged.sigma)
 }
 
-/// Steps 1 and 2 of the module docs: the singular values (the column norms of the converged
-/// `X W`, unscaled), the columns of `X W` for `2^e J` (`2^e` the scaling below), and the pivot
-/// order (`J P` has column `c` = column `permutation[c]` of `J`); `None` at the sweep cap.
-/// `j` is finite.
+/// What [`jacobi`] ends with.
+struct Converged {
+    /// The singular values: the column norms of the converged `X W`, unscaled.
+    sigma: [f64; 6],
+    /// The columns of `X W` for `2^e J` (`2^e` the scaling in [`jacobi`]).
+    x: [[f64; 6]; 6],
+    /// The pivot order: `J P` has column `c` = column `permutation[c]` of `J`.
+    permutation: [usize; 6],
+}
+
+/// Steps 1 and 2 of the module docs; `None` at the sweep cap. `j` is finite.
 #[allow(clippy::needless_range_loop)] // fixed bounds: the loops unroll
-fn jacobi(j: &Matrix6<f64>) -> Option<([f64; 6], [[f64; 6]; 6], [usize; 6])> {
+fn jacobi(j: &Matrix6<f64>) -> Option<Converged> {
     // Scaled by a power of two (exact) so that no square below over- or underflows.
     let largest = j.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     if largest == 0.0 {
-        return Some(([0.0; 6], [[0.0; 6]; 6], [0, 1, 2, 3, 4, 5]));
+        return Some(Converged {
+            sigma: [0.0; 6],
+            x: [[0.0; 6]; 6],
+            permutation: [0, 1, 2, 3, 4, 5],
+        });
     }
     let exponent = (-largest.log2().ceil()).clamp(-1000.0, 1000.0) as i32;
     let scale = 2.0_f64.powi(exponent);
@@ -170,7 +186,11 @@ fn jacobi(j: &Matrix6<f64>) -> Option<([f64; 6], [[f64; 6]; 6], [usize; 6])> {
         }
         if !rotated {
             let sigma = std::array::from_fn(|k| dot6(&x[k], &x[k]).sqrt() / scale);
-            return Some((sigma, x, permutation));
+            return Some(Converged {
+                sigma,
+                x,
+                permutation,
+            });
         }
     }
     None
