@@ -99,14 +99,22 @@ fn log_unit_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
         (q.w, q.imag())
     };
     let s = v.norm();
-    if s < 1e-4 {
-        // theta = 2 atan(s / w); theta / s = (2 / w) (1 - s^2 / (3 w^2) + ...) near 0, where w ~ 1.
-        let r2 = (s / w) * (s / w);
-        v * (2.0 / w) * (1.0 - r2 / 3.0)
+    if s < ATAN_SERIES * w {
+        // theta = 2 atan(x), x = s / w, and theta / s = (2 / w) atan(x) / x with
+        // atan(x) / x = 1 - x^2/3 + x^4/5 - x^6/7 + ...: for x below 1e-2 the first omitted
+        // term, x^8 / 9, is below 1.2e-17, a tenth of an ulp, so this is atan2 to rounding
+        // without its cost (a plan's steps and residuals are rotations of this size).
+        let x2 = (s / w) * (s / w);
+        let series = 1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 / 7.0));
+        v * (2.0 / w) * series
     } else {
         v * (2.0 * s.atan2(w) / s)
     }
 }
+
+/// Below this ratio of the quaternion's vector norm to its scalar part, `log_unit_quaternion`
+/// takes the arctangent's series (angles below about 0.02 rad).
+const ATAN_SERIES: f64 = 1e-2;
 
 /// The left Jacobian of SO(3), `V(w) = I + (1 - cos)/theta^2 W + (theta - sin)/theta^3 W^2`,
 /// which maps the linear part of a twist to the translation of its exponential.
@@ -153,9 +161,11 @@ pub fn log_se3(pose: &Isometry3<f64>) -> Twist {
         let half = 0.5 * theta;
         1.0 / (theta * theta) - half.cos() / (half.sin() * 2.0 * theta)
     };
-    let k = skew(&w);
-    let v_inverse = Matrix3::identity() - k * 0.5 + k * k * c;
-    Twist::new(v_inverse * pose.translation.vector, w)
+    // V^-1 t = t - (w x t) / 2 + c w x (w x t): two cross products, not the 3 x 3 matrix
+    // I - W / 2 + c W^2 and its product.
+    let t = pose.translation.vector;
+    let wt = w.cross(&t);
+    Twist::new(t - wt * 0.5 + w.cross(&wt) * c, w)
 }
 
 #[cfg(test)]
@@ -181,6 +191,44 @@ mod tests {
             let w = log_so3(&exp_so3(&(axis * angle)));
             assert_relative_eq!(w.norm(), angle, epsilon = 1e-13);
             assert_relative_eq!(w.normalize().dot(&axis).abs(), 1.0, epsilon = 1e-12);
+        }
+    }
+
+    /// The arctangent's series of `log_unit_quaternion` is `2 atan2(s, w)` to rounding over
+    /// its whole range (s / w from 1e-9 to the switch at 1e-2), and the two sides of the
+    /// switch agree.
+    #[test]
+    fn atan_series_is_atan2_to_rounding() {
+        let axis = Vector3::new(0.3, -0.8, 0.52).normalize();
+        let mut worst: f64 = 0.0;
+        for k in 0..=4000 {
+            let ratio = 1e-9 * (ATAN_SERIES / 1e-9).powf(f64::from(k) / 4000.0);
+            let half = ratio.atan();
+            let q = UnitQuaternion::from_quaternion(Quaternion::from_parts(
+                half.cos(),
+                axis * half.sin(),
+            ));
+            let v = q.quaternion().imag();
+            let (s, w) = (v.norm(), q.quaternion().scalar());
+            let expected = v * (2.0 * s.atan2(w) / s);
+            let got = log_unit_quaternion(&q);
+            worst = worst.max((got - expected).norm() / expected.norm());
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
+    }
+
+    /// `V^-1 t` by cross products equals the matrix `I - W / 2 + c W^2` applied to `t`.
+    #[test]
+    fn log_se3_translation_is_the_inverse_left_jacobian() {
+        for &theta in &[0.0, 1e-7, 0.05, 0.3, 2.0, 3.1] {
+            let w = Vector3::new(0.6, -0.64, 0.48) * theta;
+            let t = Vector3::new(0.3, 1.2, -0.7);
+            let xi = log_se3(&Isometry3::from_parts(
+                Translation3::from(left_jacobian_so3(&w) * t),
+                UnitQuaternion::from_scaled_axis(w),
+            ));
+            assert_relative_eq!(xi.w, w, epsilon = 1e-15);
+            assert_relative_eq!(xi.v, t, epsilon = 1e-14);
         }
     }
 
