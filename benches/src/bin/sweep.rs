@@ -1,7 +1,8 @@
 //! The step-count sweep behind `just bench`: plans the paper's Sec. 4 example (three RX-90L
 //! arms) for N in {40, 400, 1000, 10^4, 10^5} in each mode, times each plan with
 //! `std::time::Instant` (the median and the fastest of a few repetitions, taken in rounds over
-//! the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p), the same
+//! the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p, Newton's
+//! iterations per instant), the same
 //! for the ring tasks of `coop generate ring` (M = 2 to 64 arms), the spread of the time per
 //! arm-step over N and over M, and a 2-thread batch against a serial one; writes them into
 //! `docs/performance.md` between the lines
@@ -22,7 +23,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use coop::task::Task;
 use coop_bench::paper;
-use coop_planner::{MetricPairs, Mode, RunSummary};
+use coop_planner::{MetricPairs, Mode, RunSummary, StepView, StepVisitor, plan};
 use plotters::prelude::*;
 
 /// The command this binary is run with (written next to the table).
@@ -213,12 +214,38 @@ struct Row {
     time: Timing,
     /// Largest eps_p along the plan (m).
     max_eps_p: f64,
+    /// Newton iterations per instant (the most of any arm), averaged over the plan.
+    iterations: f64,
 }
 
 impl Row {
     /// Time per arm-step (ns) of `time`: the plan's over N steps of `arms` arms.
     fn arm_step_ns(&self, time: Duration, arms: usize) -> f64 {
         time.as_secs_f64() * 1e9 / (self.steps * arms) as f64
+    }
+}
+
+/// Counts the Newton iterations of a plan (`StepView::iterations` of each instant after the
+/// first: the most any arm took there).
+#[derive(Default)]
+struct IterationCount {
+    instants: usize,
+    iterations: usize,
+}
+
+impl StepVisitor for IterationCount {
+    fn visit(&mut self, view: &StepView<'_>) {
+        if view.step > 0 {
+            self.instants += 1;
+            self.iterations += view.iterations;
+        }
+    }
+}
+
+impl IterationCount {
+    /// Iterations per instant (NaN for a plan without instants).
+    fn per_instant(&self) -> f64 {
+        self.iterations as f64 / self.instants as f64
     }
 }
 
@@ -229,9 +256,19 @@ fn main() -> Result<(), Box<dyn Error>> {
         .iter()
         .flat_map(|&(steps, repetitions)| Mode::ALL.map(|mode| (steps, repetitions, mode)))
         .collect();
-    let mut eps_p = Vec::with_capacity(cells.len());
+    // An untimed plan of each cell for its eps_p and its Newton iterations (the timed plans
+    // below have a visitor that does nothing).
+    let mut untimed = Vec::with_capacity(cells.len());
     for &(steps, _, mode) in &cells {
-        eps_p.push(paper::plan_once(&task, steps, mode)?.metrics.eps_p.max);
+        let mut count = IterationCount::default();
+        let summary = plan(
+            &task.system,
+            &task.motion,
+            &task.initial,
+            &task.settings(steps, mode),
+            &mut count,
+        )?;
+        untimed.push((summary.metrics.eps_p.max, count.per_instant()));
     }
     let times = interleaved_timings(
         &cells,
@@ -244,14 +281,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     let rows: Vec<Row> = cells
         .iter()
         .zip(times)
-        .zip(eps_p)
-        .map(|((&(steps, repetitions, mode), time), max_eps_p)| Row {
-            steps,
-            mode,
-            repetitions,
-            time,
-            max_eps_p,
-        })
+        .zip(untimed)
+        .map(
+            |((&(steps, repetitions, mode), time), (max_eps_p, iterations))| Row {
+                steps,
+                mode,
+                repetitions,
+                time,
+                max_eps_p,
+                iterations,
+            },
+        )
         .collect();
     for row in &rows {
         eprintln!(
@@ -374,13 +414,18 @@ fn format_duration(d: Duration) -> String {
 fn table(rows: &[Row], arms: usize) -> String {
     let mut out = String::from(
         "| N | mode | time per plan | time per arm-step (ns) | fastest (ns) | max eps_p (m) | \
-         repetitions |\n\
-         |---:|---|---:|---:|---:|---:|---:|\n",
+         iterations per instant | repetitions |\n\
+         |---:|---|---:|---:|---:|---:|---:|---:|\n",
     );
     for row in rows {
+        let iterations = if row.mode == Mode::Newton {
+            format!("{:.2}", row.iterations)
+        } else {
+            "-".to_string()
+        };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.0} | {:.0} | {:.2e} | {} |",
+            "| {} | {} | {} | {:.0} | {:.0} | {:.2e} | {iterations} | {} |",
             row.steps,
             row.mode,
             format_duration(row.time.median),
@@ -439,14 +484,33 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    // Newton's iterations per instant fall with N (the residual after two iterations meets the
+    // tolerance from some N on): its time per arm-step over them is the cost per iteration.
+    let newton_per_iteration = |pick: fn(&Timing) -> Duration| -> f64 {
+        spread(
+            rows.iter()
+                .filter(|r| r.mode == Mode::Newton && r.steps >= SPREAD_FROM)
+                .map(|r| r.arm_step_ns(pick(&r.time), arms) / r.iterations),
+        )
+    };
+    let newton_iterations: Vec<String> = rows
+        .iter()
+        .filter(|r| r.mode == Mode::Newton && r.steps >= SPREAD_FROM)
+        .map(|r| format!("{:.2} at N = {}", r.iterations, r.steps))
+        .collect();
     format!(
         "Spread of the time per arm-step (largest over smallest), medians (fastest):\n\
          \n\
          - over N = {SPREAD_FROM} to {}: {} ({});\n\
+         - newton per iteration (time per arm-step over the iterations per instant, {}): \
+         {:.2} ({:.2});\n\
          - over the ring tasks with master pairs, M = {} to {}: {} ({}).",
         paper::SWEEP_LARGEST,
         over_n(|t| t.median),
         over_n(|t| t.fastest),
+        newton_iterations.join(", "),
+        newton_per_iteration(|t| t.median),
+        newton_per_iteration(|t| t.fastest),
         RING_ARMS[0],
         RING_ARMS[RING_ARMS.len() - 1],
         over_m(|t| t.median),
@@ -666,6 +730,30 @@ mod tests {
         );
         assert!(result.is_err());
         assert_eq!(calls, 4);
+    }
+
+    /// Newton at N = 40 needs more than one iteration per instant and at most its cap; the
+    /// open loop reports none.
+    #[test]
+    fn iteration_count_reads_the_plans_iterations() {
+        let task = paper::task();
+        let count = |mode: Mode| {
+            let mut count = IterationCount::default();
+            plan(
+                &task.system,
+                &task.motion,
+                &task.initial,
+                &task.settings(40, mode),
+                &mut count,
+            )
+            .unwrap();
+            (count.instants, count.per_instant())
+        };
+        let (instants, newton) = count(Mode::Newton);
+        assert_eq!(instants, 40);
+        let cap = task.settings(40, Mode::Newton).newton_max_iterations as f64;
+        assert!(newton > 1.0 && newton <= cap, "{newton}");
+        assert_eq!(count(Mode::OpenLoop).1, 0.0);
     }
 
     #[test]
