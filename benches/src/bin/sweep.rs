@@ -485,32 +485,45 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
             .join(", ")
     };
     // Newton's iterations per instant fall with N (the residual after two iterations meets the
-    // tolerance from some N on): its time per arm-step over them is the cost per iteration.
-    let newton_per_iteration = |pick: fn(&Timing) -> Duration| -> f64 {
-        spread(
-            rows.iter()
-                .filter(|r| r.mode == Mode::Newton && r.steps >= SPREAD_FROM)
-                .map(|r| r.arm_step_ns(pick(&r.time), arms) / r.iterations),
-        )
-    };
-    let newton_iterations: Vec<String> = rows
+    // tolerance once the segments are short enough), and its cost per instant with them: the
+    // spread over the rows that iterate as often as the largest N is the cost's own.
+    let newton: Vec<&Row> = rows
         .iter()
         .filter(|r| r.mode == Mode::Newton && r.steps >= SPREAD_FROM)
+        .collect();
+    let same_iterations: Vec<&Row> = newton
+        .iter()
+        .copied()
+        .filter(|r| newton.last().is_some_and(|last| r.iterations == last.iterations))
+        .collect();
+    let newton_same = |pick: fn(&Timing) -> Duration| -> f64 {
+        spread(
+            same_iterations
+                .iter()
+                .map(|r| r.arm_step_ns(pick(&r.time), arms)),
+        )
+    };
+    let newton_iterations: Vec<String> = newton
+        .iter()
         .map(|r| format!("{:.2} at N = {}", r.iterations, r.steps))
         .collect();
+    let same_from = same_iterations.first().map_or(0, |r| r.steps);
     format!(
         "Spread of the time per arm-step (largest over smallest), medians (fastest):\n\
          \n\
          - over N = {SPREAD_FROM} to {}: {} ({});\n\
-         - newton per iteration (time per arm-step over the iterations per instant, {}): \
-         {:.2} ({:.2});\n\
+         - newton's iterations per instant: {}; over N = {} to {}, where it iterates as often \
+         as at N = {}: {:.2} ({:.2});\n\
          - over the ring tasks with master pairs, M = {} to {}: {} ({}).",
         paper::SWEEP_LARGEST,
         over_n(|t| t.median),
         over_n(|t| t.fastest),
         newton_iterations.join(", "),
-        newton_per_iteration(|t| t.median),
-        newton_per_iteration(|t| t.fastest),
+        same_from,
+        paper::SWEEP_LARGEST,
+        paper::SWEEP_LARGEST,
+        newton_same(|t| t.median),
+        newton_same(|t| t.fastest),
         RING_ARMS[0],
         RING_ARMS[RING_ARMS.len() - 1],
         over_m(|t| t.median),
@@ -541,6 +554,8 @@ fn section(
          rounds (each round times one plan of every row) so that a busy spell of the shared\n  \
          machine falls on every row alike, and the fastest repetition (the plan's cost while\n  \
          nothing else holds up its core). Time per arm-step is the time per plan over N x {arms}.\n  \
+         Iterations per instant (Newton): the most any arm took at an instant, averaged over the\n  \
+         plan.\n  \
          These are sweep figures; the criterion benches (`cargo bench -p coop-bench --bench\n  \
          plans`) remain the reference.\n\
          \n\
