@@ -494,7 +494,11 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
     let same_iterations: Vec<&Row> = newton
         .iter()
         .copied()
-        .filter(|r| newton.last().is_some_and(|last| r.iterations == last.iterations))
+        .filter(|r| {
+            newton
+                .last()
+                .is_some_and(|last| r.iterations == last.iterations)
+        })
         .collect();
     let newton_same = |pick: fn(&Timing) -> Duration| -> f64 {
         spread(

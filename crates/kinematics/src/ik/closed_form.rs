@@ -27,11 +27,11 @@ const REACH_TOL: f64 = 1e-9;
 const SINGULAR_TOL: f64 = 1e-11;
 /// Residual above which the closed-form result is polished by Newton steps.
 const POLISH_ABOVE: f64 = 1e-12;
-/// A label value (see [`SphericalWristIk::branch_of`]; relative to the arm's size squared for
-/// the shoulder and elbow values) beyond which its sign is taken as settled while a raw
-/// solution is built: the label of the wrapped solution is the same function at angles a
-/// multiple of `2 pi` away, which rounding moves by about `1e-15` (and polishing, which
-/// follows, may not change a label).
+/// A label value (see [`SphericalWristIk::branch_of`]; relative to the arm's size for the
+/// shoulder value, a length, and to its square for the elbow value) beyond which its sign is
+/// taken as settled while a raw solution is built: the label of the wrapped solution is the same
+/// function at angles a multiple of `2 pi` away, which rounding moves by about `1e-15` (and
+/// polishing, which follows, may not change a label).
 const LABEL_MARGIN: f64 = 1e-9;
 
 /// The wrist label of the value `sin(q5 - q5_straight)`.
@@ -775,18 +775,18 @@ impl<'m> SphericalWristIk<'m> {
         (shoulder_value, elbow_value)
     }
 
-    /// Whether a solution with these `R2(q2)` and `c3` has, beyond [`LABEL_MARGIN`] (relative
-    /// to the arm's size squared), a shoulder or elbow label other than `wanted`'s.
+    /// Whether a solution with these `R2(q2)` and `c3` has, beyond [`LABEL_MARGIN`], a shoulder
+    /// or elbow label other than `wanted`'s.
     fn clearly_not_arm_branch(&self, r2: &Matrix3<f64>, c3: &Vector3<f64>, wanted: Branch) -> bool {
         let (shoulder_value, elbow_value) = self.arm_label_values(r2, c3);
-        let margin = LABEL_MARGIN * self.length_scale * self.length_scale;
+        let clear_shoulder = shoulder_value.abs() > LABEL_MARGIN * self.length_scale;
         let shoulder_right = shoulder_value >= 0.0;
-        if shoulder_value.abs() > margin && shoulder_right != (wanted.shoulder == Shoulder::Right) {
+        if clear_shoulder && shoulder_right != (wanted.shoulder == Shoulder::Right) {
             return true;
         }
         // The elbow value's sign follows the shoulder's: only a clear shoulder decides it.
-        shoulder_value.abs() > margin
-            && elbow_value.abs() > margin
+        clear_shoulder
+            && elbow_value.abs() > LABEL_MARGIN * self.length_scale * self.length_scale
             && (elbow_value >= 0.0) != (wanted.elbow == Elbow::Up)
     }
 
@@ -896,10 +896,9 @@ impl<'m> SphericalWristIk<'m> {
     }
 
     /// The solutions of `solve`, or with `only` those of that branch (none or one): a solution's
-    /// label is read off its raw configuration (wrapped into the limits) before the residual is
-    /// measured, which is the
-    /// costly part ([`finish`](Self::finish) keeps the label), so the other branches cost only
-    /// their subproblems.
+    /// label is read off its raw configuration (wrapped into the limits) before the residual,
+    /// the costly part, is measured ([`finish`](Self::finish) keeps the label), so the other
+    /// branches cost only their subproblems.
     fn solve_with(
         &self,
         base_from_tool: &Isometry3<f64>,
