@@ -1,8 +1,9 @@
 //! The smallest singular value of a 6 x 6 matrix and its right singular vector, by one-sided
 //! Jacobi on the transposed triangular factor of a pivoted QR: the exact SVDs of the
 //! conditioning check (each arm's start, the summary's minimum, and every step near a
-//! singularity), in fewer instructions and less time than nalgebra's general Golub-Kahan SVD
-//! takes for a `Matrix6` (docs/performance.md, "The fixed part of a plan").
+//! singularity), in fewer instructions than nalgebra's general Golub-Kahan SVD takes for a
+//! `Matrix6`, with three rotations at a time in flight (docs/performance.md, "The fixed part of
+//! a plan").
 //!
 //! Method (Drmač and Veselić, "New fast and accurate Jacobi SVD algorithm I", SIAM J. Matrix
 //! Anal. Appl. 29 (2008), Sec. 2 and 3, without their refinements):
