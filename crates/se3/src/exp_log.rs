@@ -195,8 +195,7 @@ mod tests {
     }
 
     /// The arctangent's series of `log_unit_quaternion` is `2 atan2(s, w)` to rounding over
-    /// its whole range (s / w from 1e-9 to the switch at 1e-2), and the two sides of the
-    /// switch agree.
+    /// its whole range (s / w from 1e-9 up to the switch at 1e-2).
     #[test]
     fn atan_series_is_atan2_to_rounding() {
         let axis = Vector3::new(0.3, -0.8, 0.52).normalize();
@@ -217,7 +216,8 @@ mod tests {
         assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
     }
 
-    /// `V^-1 t` by cross products equals the matrix `I - W / 2 + c W^2` applied to `t`.
+    /// `V^-1 t` by cross products inverts the left Jacobian: the translation `V(w) t` of a pose
+    /// with rotation vector `w` comes back as `t`, at angles on both sides of the series switch.
     #[test]
     fn log_se3_translation_is_the_inverse_left_jacobian() {
         for &theta in &[0.0, 1e-7, 0.05, 0.3, 2.0, 3.1] {
