@@ -67,6 +67,17 @@ struct Timing {
     fastest: Duration,
 }
 
+impl Timing {
+    /// The median and the fastest of `times` (zero for none).
+    fn of(mut times: Vec<Duration>) -> Self {
+        times.sort();
+        Timing {
+            median: times.get(times.len() / 2).copied().unwrap_or_default(),
+            fastest: times.first().copied().unwrap_or_default(),
+        }
+    }
+}
+
 /// One row of the arm-count table.
 struct RingRow {
     arms: usize,
@@ -117,16 +128,7 @@ fn interleaved_timings<C>(
             }
         }
     }
-    Ok(times
-        .into_iter()
-        .map(|mut t| {
-            t.sort();
-            Timing {
-                median: t.get(t.len() / 2).copied().unwrap_or_default(),
-                fastest: t.first().copied().unwrap_or_default(),
-            }
-        })
-        .collect())
+    Ok(times.into_iter().map(Timing::of).collect())
 }
 
 /// The batch: the paper example at N = 1000 in each mode in turn, `BATCH_PLANS` plans.
@@ -174,14 +176,7 @@ fn batch(task: &Task) -> Result<(Timing, Timing), Box<dyn Error>> {
         std::hint::black_box(run_parallel()?);
         parallel.push(start.elapsed());
     }
-    let timing = |mut times: Vec<Duration>| {
-        times.sort();
-        Timing {
-            median: times[times.len() / 2],
-            fastest: times[0],
-        }
-    };
-    Ok((timing(serial), timing(parallel)))
+    Ok((Timing::of(serial), Timing::of(parallel)))
 }
 
 fn ring_table(rows: &[RingRow]) -> String {
