@@ -30,7 +30,9 @@ fn without_damping_the_plan_stops_with_the_singularity_error() {
     )
     .unwrap_err();
     match error {
-        // Half way: q5 = 0 at step 200 of 400.
+        // Half way: q5 = 0 at step 200 of 400. Newton's predicted start for that instant is
+        // on the singularity to working precision; its solve fails, the restart from q_199
+        // converges, and the conditioning check at step 200 stops the plan.
         PlanError::Singular {
             arm,
             step,

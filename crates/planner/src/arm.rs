@@ -371,6 +371,13 @@ impl<'m> ArmStepper<'m> {
         }
     }
 
+    /// Moves to `q` without a step: forward kinematics and Jacobian there (for a predicted
+    /// starting point, as Newton mode's). On error (a joint vector that does not fit the arm,
+    /// a singular Jacobian) nothing changes.
+    pub fn move_to(&mut self, q: &[f64]) -> Result<(), StepError> {
+        self.advance(q)
+    }
+
     /// Eq. (20) and Step 5: solves `J_body dq = xi_body` (least-norm for a redundant arm), sets
     /// `q <- q + dq`, then runs the forward kinematics and Jacobian at the new `q`. On error (a
     /// singular Jacobian, a non-finite result) nothing changes.

@@ -14,7 +14,7 @@
 //!   so errors do not accumulate (eps_p ~ 1/N^2);
 //! - [`Mode::Newton`]: closed-loop, iterated at each instant until every arm's pose residual is
 //!   below a tolerance: the "reference to the inverse geometric model" the paper's conclusion asks
-//!   for (errors at rounding level);
+//!   for (errors at rounding level), each instant's iterations starting from a prediction;
 //! - [`Mode::OpenLoopRk2`], [`Mode::OpenLoopRk4`]: open loop on the joint-space equation
 //!   `dq/dtau = J_body(q)^-1 V_tool(tau)` with the midpoint and classical Runge-Kutta rules
 //!   (errors ~ 1/N^2 and 1/N^4).
@@ -61,6 +61,7 @@
 mod arm;
 mod conditioning;
 mod jacobi_svd;
+mod predictor;
 mod timing;
 
 use std::fmt;
@@ -75,6 +76,7 @@ use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
 
 pub use arm::{ArmStepper, Joints, MAX_JOINTS};
 pub use conditioning::ConditioningCounts;
+use predictor::JointPredictor;
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
 /// How each step's differentials are formed (see the crate docs).
@@ -90,7 +92,12 @@ pub enum Mode {
     OpenLoopRk4,
     /// Differentials from each arm's actual pose to its desired pose at the next instant.
     ClosedLoop,
-    /// Closed-loop iterated to convergence at every instant.
+    /// Closed-loop iterated to convergence at every instant. A six-joint arm starts each
+    /// instant from the quadratic through its last three instants, extrapolated (a
+    /// predictor-corrector scheme: one iteration then reaches the default tolerance at almost
+    /// every instant from N = 400 on); if that prediction is not clearly nearer the target, or
+    /// the iterations from it fail, it starts from the instant before. Damped steps and
+    /// redundant arms always start from the instant before.
     Newton,
 }
 
@@ -228,7 +235,9 @@ pub struct PlannerSettings {
     /// Newton mode: stop iterating at an instant when every arm's residual
     /// `|log(T_i^-1 T_i^des)|` is at most this (m and rad).
     pub newton_tolerance: f64,
-    /// Newton mode: iterations allowed per instant.
+    /// Newton mode: iterations allowed per instant from each start (a six-joint arm's first
+    /// start is a prediction from the last instants; if the iterations from there fail,
+    /// they restart from the instant before: see [`Mode::Newton`]).
     pub newton_max_iterations: usize,
     /// A body Jacobian whose smallest singular value falls below this is reported as singular.
     pub min_sigma: f64,
@@ -479,8 +488,8 @@ pub struct StepView<'a> {
     /// below the exact value (an `L D L^T` certificate carried by Weyl's inequality,
     /// `conditioning.rs`).
     pub sigma_min: &'a [f64],
-    /// Newton iterations used to reach this instant (the largest over the arms; 1 for the
-    /// closed-loop mode, 0 for open-loop and at step 0).
+    /// Newton iterations used to reach this instant (the largest over the arms, those from a
+    /// dropped prediction included; 1 for the closed-loop mode, 0 for open-loop and at step 0).
     pub iterations: usize,
     /// The step that reached this instant was damped and slowed ([`Damping`]).
     pub degraded: bool,
@@ -612,6 +621,33 @@ impl StepVisitor for PlanCollector {
 /// (its error falls as 1/N); a larger N is a typing mistake, and refusing it keeps a run from
 /// hanging for days.
 pub const MAX_STEPS: usize = 10_000_000;
+
+/// Newton iterations from the stepper's configuration towards `target`, given the residual
+/// `xi` there: at least one, until the residual is at most `tolerance` or after `most`. The
+/// first iteration carries a redundant arm's null-space term, with `weight`. Returns the
+/// iterations taken and the last residual, or the step's error (the stepper then stays at
+/// the last iterate).
+fn newton(
+    stepper: &mut ArmStepper<'_>,
+    target: &Isometry3<f64>,
+    mut xi: Twist,
+    weight: f64,
+    tolerance: f64,
+    most: usize,
+) -> (usize, Result<Twist, StepError>) {
+    let mut used = 0;
+    loop {
+        let weight = if used == 0 { weight } else { 0.0 };
+        if let Err(e) = stepper.step_with_null_space(&xi, weight) {
+            return (used, Err(e));
+        }
+        used += 1;
+        xi = stepper.residual(target);
+        if xi.norm() <= tolerance || used >= most {
+            return (used, Ok(xi));
+        }
+    }
+}
 
 /// The most Newton iterations allowed per step: 1000. Newton converges quadratically; when 20
 /// iterations do not reach the tolerance, thousands more will not either.
@@ -956,6 +992,9 @@ pub fn plan(
     let mut progress = 0.0f64;
     let mut tau = 0.0f64;
     let mut k = 0usize;
+    // Newton mode: the first iterate extrapolated from the last instants (`predictor`).
+    let mut predictor = JointPredictor::new(if settings.mode == Mode::Newton { m } else { 0 });
+    predictor.record(progress, &q);
     // Room for N degraded steps up front, so that a damped plan's loop allocates only past N
     // of them (a slowed plan has at most N / min_scale).
     let mut degraded_steps = Vec::with_capacity(if settings.damping.is_some() { n } else { 0 });
@@ -1034,6 +1073,13 @@ pub fn plan(
         };
         let mut step_iterations = 0;
         let mut residual_left = 0.0f64;
+        // Damped steps start Newton from q_k, as without the predictor: their rates follow
+        // the damping, not the path.
+        let prediction = if settings.mode == Mode::Newton && !degraded {
+            predictor.weights(progress)
+        } else {
+            None
+        };
         for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
             let singular = |sigma: f64| PlanError::Singular {
                 arm: arm.name.clone(),
@@ -1078,19 +1124,40 @@ pub fn plan(
                 }
                 Mode::Newton => {
                     let target = system.desired_base_from_tool(i, &next);
+                    let plain = stepper.residual(&target);
+                    let tolerance = settings.newton_tolerance;
+                    let most = settings.newton_max_iterations;
                     let mut used = 0;
-                    loop {
-                        let xi = stepper.residual(&target);
-                        if used > 0 {
-                            if xi.norm() <= settings.newton_tolerance {
-                                break;
-                            }
-                            if used >= settings.newton_max_iterations {
-                                if degraded {
-                                    // Reported with the degraded step, not an error.
-                                    residual_left = residual_left.max(xi.norm());
-                                    break;
-                                }
+                    let mut converged = false;
+                    // Six-joint arms start from the predicted q (predictor.rs) when it is
+                    // clearly nearer the target than q_k. A redundant arm does not: where its
+                    // iterates end on the self-motion manifold depends on where they start,
+                    // and its null-space term rides on the first iteration. If the iterations
+                    // from the prediction fail (the prediction can land on a singularity to
+                    // working precision, where the path's next instant is one), Newton
+                    // restarts from q_k, so that a plan ends as it would without the predictor.
+                    if let Some(weights) = &prediction
+                        && arm.model.dof() == 6
+                        && stepper.move_to(&predictor.predict(i, weights)).is_ok()
+                    {
+                        let predicted = stepper.residual(&target);
+                        if predicted.norm() <= 0.5 * plain.norm() {
+                            let (n, end) =
+                                newton(stepper, &target, predicted, 0.0, tolerance, most);
+                            used = n;
+                            converged = end.is_ok_and(|xi| xi.norm() <= tolerance);
+                        }
+                        if !converged {
+                            // q[i] is still q_k.
+                            stepper.move_to(&q[i]).map_err(step_error)?;
+                        }
+                    }
+                    if !converged {
+                        let (n, end) = newton(stepper, &target, plain, gain * h, tolerance, most);
+                        used += n;
+                        let xi = end.map_err(step_error)?;
+                        if xi.norm() > tolerance {
+                            if !degraded {
                                 return Err(PlanError::NotConverged {
                                     arm: arm.name.clone(),
                                     step: k + 1,
@@ -1098,12 +1165,9 @@ pub fn plan(
                                     sigma_min: sigma_min[i],
                                 });
                             }
+                            // Reported with the degraded step, not an error.
+                            residual_left = residual_left.max(xi.norm());
                         }
-                        let weight = if used == 0 { gain * h } else { 0.0 };
-                        stepper
-                            .step_with_null_space(&xi, weight)
-                            .map_err(step_error)?;
-                        used += 1;
                     }
                     used
                 }
@@ -1144,6 +1208,9 @@ pub fn plan(
             world_from_tool[i] = arm.world_from_base * stepper.base_from_tool();
         }
         max_iterations = max_iterations.max(step_iterations);
+        if settings.mode == Mode::Newton {
+            predictor.record(progress, &q);
+        }
         desired = next;
         tau = tau_next;
         k += 1;

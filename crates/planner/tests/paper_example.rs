@@ -329,3 +329,49 @@ fn per_step_sigma_min_is_a_lower_bound_within_its_tolerance() {
         );
     }
 }
+
+#[test]
+fn newtons_predictor_leaves_one_iteration_per_instant_and_lands_on_the_closed_form_ik() {
+    // Newton mode starts each instant from the quadratic through the last three (predictor.rs):
+    // after the first two instants, one corrector iteration reaches the tolerance from N = 400
+    // on. Where it lands is the root the closed-form IK gives on the arms' branch, at every
+    // instant: the predictor changes where Newton starts, not where it ends.
+    use coop_kinematics::ik::SphericalWristIk;
+    let (system, motion) = paper_system();
+    let branch = "right-up-noflip".parse().unwrap();
+    let initial = vec![InitialConfiguration::Branch(branch); 3];
+    let solvers: Vec<_> = system
+        .arms()
+        .iter()
+        .map(|a| SphericalWristIk::new(&a.model).unwrap())
+        .collect();
+    for n in [400, 1000] {
+        let settings = PlannerSettings {
+            steps: n,
+            mode: Mode::Newton,
+            ..PlannerSettings::default()
+        };
+        let (mut single, mut farthest) = (0, 0.0f64);
+        let mut check = |view: &coop_planner::StepView<'_>| {
+            single += usize::from(view.iterations == 1);
+            for (i, q) in view.q.iter().enumerate() {
+                let target = system.desired_base_from_tool(i, view.desired_world_from_master_grasp);
+                let ik = solvers[i].solve_branch(&target, branch).unwrap();
+                for (a, b) in q.iter().zip(ik.q) {
+                    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+                    farthest = farthest.max(d.min(std::f64::consts::TAU - d));
+                }
+            }
+        };
+        let summary = plan(&system, &motion, &initial, &settings, &mut check).unwrap();
+        println!("N = {n}: {single} instants of one iteration, {farthest:e} rad from the IK");
+        // Instant 0 has no iteration, instant 1 starts from q_0 and instant 2 from a line.
+        assert!(
+            single >= n - 2,
+            "N = {n}: {single} instants of one iteration"
+        );
+        assert!(summary.max_iterations <= 3, "{}", summary.max_iterations);
+        // Residual 1e-12 over sigma_min 0.13.
+        assert!(farthest < 1e-10, "{farthest:e}");
+    }
+}
