@@ -414,7 +414,7 @@ fn table(rows: &[Row], arms: usize) -> String {
     );
     for row in rows {
         let iterations = if row.mode == Mode::Newton {
-            format!("{:.2}", row.iterations)
+            format!("{:.3}", row.iterations)
         } else {
             "-".to_string()
         };
@@ -479,50 +479,23 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    // Newton's iterations per instant fall with N (the residual after two iterations meets the
-    // tolerance once the segments are short enough), and its cost per instant with them: the
-    // spread over the rows that iterate as often as the largest N is the cost's own.
-    let newton: Vec<&Row> = rows
+    // Newton's iterations per instant (with the predictor, one from the third instant on where
+    // the segments are short enough): what its cost per instant follows.
+    let newton_iterations: Vec<String> = rows
         .iter()
         .filter(|r| r.mode == Mode::Newton && r.steps >= SPREAD_FROM)
+        .map(|r| format!("{:.3} at N = {}", r.iterations, r.steps))
         .collect();
-    let same_iterations: Vec<&Row> = newton
-        .iter()
-        .copied()
-        .filter(|r| {
-            newton
-                .last()
-                .is_some_and(|last| r.iterations == last.iterations)
-        })
-        .collect();
-    let newton_same = |pick: fn(&Timing) -> Duration| -> f64 {
-        spread(
-            same_iterations
-                .iter()
-                .map(|r| r.arm_step_ns(pick(&r.time), arms)),
-        )
-    };
-    let newton_iterations: Vec<String> = newton
-        .iter()
-        .map(|r| format!("{:.2} at N = {}", r.iterations, r.steps))
-        .collect();
-    let same_from = same_iterations.first().map_or(0, |r| r.steps);
     format!(
         "Spread of the time per arm-step (largest over smallest), medians (fastest):\n\
          \n\
          - over N = {SPREAD_FROM} to {}: {} ({});\n\
-         - newton's iterations per instant: {}; over N = {} to {}, where it iterates as often \
-         as at N = {}: {:.2} ({:.2});\n\
+         - newton's iterations per instant: {};\n\
          - over the ring tasks with master pairs, M = {} to {}: {} ({}).",
         paper::SWEEP_LARGEST,
         over_n(|t| t.median),
         over_n(|t| t.fastest),
         newton_iterations.join(", "),
-        same_from,
-        paper::SWEEP_LARGEST,
-        paper::SWEEP_LARGEST,
-        newton_same(|t| t.median),
-        newton_same(|t| t.fastest),
         RING_ARMS[0],
         RING_ARMS[RING_ARMS.len() - 1],
         over_m(|t| t.median),
