@@ -98,16 +98,20 @@ fn log_unit_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     } else {
         (q.w, q.imag())
     };
-    let s = v.norm();
-    if s < ATAN_SERIES * w {
+    let s2 = v.norm_squared();
+    if s2 < (ATAN_SERIES * ATAN_SERIES) * (w * w) {
         // theta = 2 atan(x), x = s / w, and theta / s = (2 / w) atan(x) / x with
         // atan(x) / x = 1 - x^2/3 + x^4/5 - x^6/7 + ...: for x below 1e-2 the first omitted
         // term, x^8 / 9, is below 1.2e-17, a tenth of an ulp, so this is atan2 to rounding
-        // without its cost (a plan's steps and residuals are rotations of this size).
-        let x2 = (s / w) * (s / w);
-        let series = 1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 / 7.0));
-        v * (2.0 / w) * series
+        // without its cost (a plan's steps and residuals are rotations of this size). Only
+        // x^2 is needed, so no square root, and one division: the series is on the latency
+        // chain of every step's residual.
+        let r = 1.0 / w;
+        let x2 = s2 * (r * r);
+        let series = 1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0)));
+        v * (2.0 * r * series)
     } else {
+        let s = s2.sqrt();
         v * (2.0 * s.atan2(w) / s)
     }
 }
@@ -152,14 +156,16 @@ pub fn exp_se3(xi: &Twist) -> Isometry3<f64> {
 /// ```
 pub fn log_se3(pose: &Isometry3<f64>) -> Twist {
     let w = log_unit_quaternion(&pose.rotation);
-    let theta = w.norm();
-    let c = if theta < SERIES_ANGLE {
-        // from cot(x) = 1/x - x/3 - x^3/45 - 2x^5/945 - x^7/4725 - ..., x = theta/2.
-        let t2 = theta * theta;
-        1.0 / 12.0 + t2 / 720.0 * (1.0 + t2 / 42.0 * (1.0 + t2 / 40.0))
+    let t2 = w.norm_squared();
+    let c = if t2 < SERIES_ANGLE * SERIES_ANGLE {
+        // from cot(x) = 1/x - x/3 - x^3/45 - 2x^5/945 - x^7/4725 - ..., x = theta/2; in
+        // theta^2 only, with the constant divisions as products (no square root or division
+        // on the chain).
+        1.0 / 12.0 + t2 * (1.0 / 720.0) * (1.0 + t2 * (1.0 / 42.0) * (1.0 + t2 * (1.0 / 40.0)))
     } else {
+        let theta = t2.sqrt();
         let half = 0.5 * theta;
-        1.0 / (theta * theta) - half.cos() / (half.sin() * 2.0 * theta)
+        1.0 / t2 - half.cos() / (half.sin() * 2.0 * theta)
     };
     // V^-1 t = t - (w x t) / 2 + c w x (w x t): two cross products, not the 3 x 3 matrix
     // I - W / 2 + c W^2 and its product.
