@@ -62,6 +62,7 @@ mod arm;
 mod conditioning;
 mod jacobi_svd;
 mod predictor;
+mod segment;
 mod timing;
 
 use std::fmt;
@@ -72,11 +73,12 @@ use coop_kinematics::ik::{Branch, IkError, IkSettings, SphericalWristIk};
 use coop_kinematics::{ArmWorkspace, StepError};
 pub use coop_metrics::MetricPairs;
 use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
-use coop_se3::{Isometry3, MotionDecomposition, Twist, log_se3, transform_twist};
+use coop_se3::{Isometry3, MotionDecomposition, Twist, transform_twist};
 
 pub use arm::{ArmStepper, Joints, MAX_JOINTS};
 pub use conditioning::ConditioningCounts;
 use predictor::JointPredictor;
+use segment::SegmentTwists;
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
 /// How each step's differentials are formed (see the crate docs).
@@ -186,7 +188,12 @@ impl Motion {
 
     /// `G^A(tau)`, the master grasp frame in the world at normalised time `tau` (eq. 10).
     pub fn world_from_master_grasp(&self, tau: f64) -> Isometry3<f64> {
-        self.world_from_frame_initial * self.decomposition.at(tau) * self.frame_from_master_grasp
+        self.world_from_master_grasp_at(&self.decomposition.at(tau))
+    }
+
+    /// `G^A` where `M(tau)` is `m` (`self.decomposition.at(tau)`).
+    fn world_from_master_grasp_at(&self, m: &Isometry3<f64>) -> Isometry3<f64> {
+        self.world_from_frame_initial * m * self.frame_from_master_grasp
     }
 
     /// The master grasp frame's body velocity `(G^-1 dG/dtau)^vee` at `tau`: M's body velocity
@@ -935,7 +942,10 @@ pub fn plan(
     }
     let m = system.len();
     let n = settings.steps;
-    let mut desired = motion.world_from_master_grasp(0.0);
+    // M(tau_k) of eq. (9), kept from one instant to the next for the segment's twist.
+    let mut decomposition_now = motion.decomposition.at(0.0);
+    let mut desired = motion.world_from_master_grasp_at(&decomposition_now);
+    let segments = SegmentTwists::new(motion);
     let mut q = initial_configurations(system, &desired, initial, settings)?;
     let initial_q = q.clone();
     let mut world_from_tool = vec![Isometry3::identity(); m];
@@ -1053,10 +1063,12 @@ pub fn plan(
         } else {
             settings.time_scaling.tau(progress / n as f64)
         };
-        let next = motion.world_from_master_grasp(tau_next);
-        // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi).
+        let decomposition_next = motion.decomposition.at(tau_next);
+        let next = motion.world_from_master_grasp_at(&decomposition_next);
+        // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi),
+        // in closed form from M(tau_k) (`segment.rs`).
         let xi_path = if settings.mode == Mode::OpenLoop {
-            log_se3(&(desired.inverse() * next))
+            segments.twist(&decomposition_now.rotation, tau_next - tau)
         } else {
             Twist::zero()
         };
@@ -1212,6 +1224,7 @@ pub fn plan(
             predictor.record(progress, &q);
         }
         desired = next;
+        decomposition_now = decomposition_next;
         tau = tau_next;
         k += 1;
         // Time runs on at t_f / N per step: a slowed plan ends after t_f.

@@ -156,22 +156,31 @@ pub fn exp_se3(xi: &Twist) -> Isometry3<f64> {
 /// ```
 pub fn log_se3(pose: &Isometry3<f64>) -> Twist {
     let w = log_unit_quaternion(&pose.rotation);
-    let t2 = w.norm_squared();
-    let c = if t2 < SERIES_ANGLE * SERIES_ANGLE {
-        // from cot(x) = 1/x - x/3 - x^3/45 - 2x^5/945 - x^7/4725 - ..., x = theta/2; in
-        // theta^2 only, with the constant divisions as products (no square root or division
-        // on the chain).
-        1.0 / 12.0 + t2 * (1.0 / 720.0) * (1.0 + t2 * (1.0 / 42.0) * (1.0 + t2 * (1.0 / 40.0)))
-    } else {
-        let theta = t2.sqrt();
-        let half = 0.5 * theta;
-        1.0 / t2 - half.cos() / (half.sin() * 2.0 * theta)
-    };
+    let c = inverse_left_jacobian_coefficient(w.norm_squared());
     // V^-1 t = t - (w x t) / 2 + c w x (w x t): two cross products, not the 3 x 3 matrix
     // I - W / 2 + c W^2 and its product.
     let t = pose.translation.vector;
     let wt = w.cross(&t);
     Twist::new(t - wt * 0.5 + w.cross(&wt) * c, w)
+}
+
+/// The coefficient `c = 1/theta^2 - cot(theta/2) / (2 theta)` of
+/// `V(w)^-1 = I - W/2 + c W^2` (the inverse of [`left_jacobian_so3`], `W` the cross-product
+/// matrix of `w`), from `theta2 = |w|^2`, for angles up to `pi` (where it is `1/pi^2`); by its
+/// series `1/12 + theta^2/720 + ...` below 0.1 rad.
+#[inline]
+pub fn inverse_left_jacobian_coefficient(theta2: f64) -> f64 {
+    if theta2 < SERIES_ANGLE * SERIES_ANGLE {
+        // from cot(x) = 1/x - x/3 - x^3/45 - 2x^5/945 - x^7/4725 - ..., x = theta/2; in
+        // theta^2 only, with the constant divisions as products (no square root or division
+        // on the chain).
+        1.0 / 12.0
+            + theta2 * (1.0 / 720.0) * (1.0 + theta2 * (1.0 / 42.0) * (1.0 + theta2 * (1.0 / 40.0)))
+    } else {
+        let theta = theta2.sqrt();
+        let half = 0.5 * theta;
+        1.0 / theta2 - half.cos() / (half.sin() * 2.0 * theta)
+    }
 }
 
 #[cfg(test)]

@@ -82,7 +82,10 @@ mod motion;
 mod twist;
 
 pub use adjoint::{adjoint, adjoint_inverse, transform_twist};
-pub use exp_log::{exp_se3, exp_so3, left_jacobian_so3, log_se3, log_so3, skew, unskew};
+pub use exp_log::{
+    exp_se3, exp_so3, inverse_left_jacobian_coefficient, left_jacobian_so3, log_se3, log_so3, skew,
+    unskew,
+};
 pub use matrix::{NotRigid, isometry_from_matrix4, rotation_from_matrix3};
 pub use motion::MotionDecomposition;
 pub use nalgebra::{
