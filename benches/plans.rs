@@ -4,7 +4,9 @@
 //! nothing. N = 10^5 is only in the sweep (`just bench`), too slow for criterion's sampling.
 //! `plan/N=1/open-loop` is the part of a plan's cost that does not grow with N: Step 0 (each
 //! arm's closed-form IK, forward kinematics and starting SVD), one instant, and the summary's
-//! SVD of each arm.
+//! SVD of each arm. `ring/M=<m>/<mode>` plans the ring tasks of `coop generate ring --arms M`
+//! (N = 400, metrics over the master's pairs, `coop_bench::ring`) for the cost against the arm
+//! count; time per arm-step is the time over 400 M.
 //!
 //! ```text
 //! cargo bench -p coop-bench --bench plans
@@ -15,8 +17,8 @@ mod common;
 use std::hint::black_box;
 use std::time::Duration;
 
-use coop_bench::paper;
-use coop_planner::Mode;
+use coop_bench::{paper, ring};
+use coop_planner::{MetricPairs, Mode};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn plans(c: &mut Criterion) {
@@ -50,9 +52,26 @@ fn plans(c: &mut Criterion) {
     group.finish();
 }
 
+fn rings(c: &mut Criterion) {
+    for arms in ring::ARMS {
+        let task = ring::task(arms, MetricPairs::Master).expect("the ring task resolves");
+        let mut group = c.benchmark_group(format!("ring/M={arms}"));
+        if arms >= 16 {
+            group.sample_size(10);
+        }
+        for mode in ring::MODES {
+            paper::plan_once(&task, ring::STEPS, mode).expect("the ring task plans");
+            group.bench_function(BenchmarkId::from_parameter(mode), |b| {
+                b.iter(|| paper::plan_once(&task, black_box(ring::STEPS), black_box(mode)))
+            });
+        }
+        group.finish();
+    }
+}
+
 criterion_group! {
     name = benches;
     config = common::config(2);
-    targets = plans
+    targets = plans, rings
 }
 criterion_main!(benches);

@@ -282,6 +282,60 @@ pub mod paper {
     }
 }
 
+/// The ring tasks of `coop generate ring --arms M` (M RX-90L around a round table carrying a
+/// disc): the fixture of the arm-count benches and of the sweep's arm-count table.
+pub mod ring {
+    use std::path::Path;
+
+    use coop::task::Task;
+    use coop_planner::{MetricPairs, Mode};
+
+    /// The arm counts M timed.
+    pub const ARMS: [usize; 6] = [2, 3, 4, 8, 16, 64];
+
+    /// The step count of every ring plan.
+    pub const STEPS: usize = 400;
+
+    /// The modes timed on the rings.
+    pub const MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
+
+    /// The ring task with `arms` arms, as `coop generate ring --arms M` writes it (its robot
+    /// file resolved in the repository's `tasks/`), summing the metrics over `pairs`.
+    ///
+    /// # Errors
+    ///
+    /// The generator's or the task reader's message (an arm count the generator refuses).
+    pub fn task(arms: usize, pairs: MetricPairs) -> Result<Task, String> {
+        let text = coop::generate::ring_task(arms, None)?;
+        let tasks = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tasks");
+        let mut task = Task::from_toml_str(&text, &tasks).map_err(|e| e.to_string())?;
+        task.settings.metric_pairs = pairs;
+        Ok(task)
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn every_ring_plans_in_both_modes() {
+            for arms in [ARMS[0], ARMS[ARMS.len() - 1]] {
+                let task = task(arms, MetricPairs::Master).expect("a ring task");
+                assert_eq!(task.system.len(), arms);
+                for mode in MODES {
+                    let summary = crate::paper::plan_once(&task, STEPS, mode).expect("a plan");
+                    let eps_p = summary.metrics.eps_p.max;
+                    println!("{arms} arms, {mode}: eps_p {eps_p:e} m");
+                    // Newton at rounding level; the open loop drifts (more on the larger
+                    // rings, whose disc is larger), but stays finite.
+                    let bound = if mode == Mode::Newton { 1e-9 } else { 0.1 };
+                    assert!(eps_p < bound, "{arms} arms, {mode}: {eps_p:e}");
+                }
+            }
+        }
+    }
+}
+
 /// Reachable targets for the IK benches: tool poses of seeded configurations, each with a seed
 /// near its configuration for the numeric IK.
 pub mod ik_targets {

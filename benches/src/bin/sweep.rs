@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use coop::task::Task;
-use coop_bench::paper;
+use coop_bench::{paper, ring};
 use coop_planner::{MetricPairs, Mode, RunSummary, StepView, StepVisitor, plan};
 use plotters::prelude::*;
 
@@ -43,12 +43,11 @@ const SWEEP: [(usize, usize); 5] = [
     (paper::SWEEP_LARGEST, 5),
 ];
 
-/// Arm counts of the ring sweep (`coop generate ring --arms M`), its step count and repetitions.
-const RING_ARMS: [usize; 6] = [2, 3, 4, 8, 16, 64];
-const RING_STEPS: usize = 400;
+/// Arm counts, step count and modes of the ring sweep (`coop_bench::ring`), and its repetitions.
+const RING_ARMS: [usize; 6] = ring::ARMS;
+const RING_STEPS: usize = ring::STEPS;
+const RING_MODES: [Mode; 2] = ring::MODES;
 const RING_REPETITIONS: usize = 5;
-/// Modes of the ring sweep.
-const RING_MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
 /// The smallest N of the spread of time per arm-step over N.
 const SPREAD_FROM: usize = 400;
 
@@ -91,13 +90,6 @@ impl RingRow {
     fn arm_step_ns(&self, time: Duration) -> f64 {
         time.as_secs_f64() * 1e9 / (RING_STEPS * self.arms) as f64
     }
-}
-
-/// The ring task with `arms` RX-90L, as `coop generate ring --arms M` writes it.
-fn ring(arms: usize) -> Result<Task, Box<dyn Error>> {
-    let text = coop::generate::ring_task(arms, None)?;
-    let tasks = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tasks");
-    Ok(Task::from_toml_str(&text, &tasks)?)
 }
 
 /// The median and the fastest wall time of each cell's plans, measured in rounds: after one
@@ -303,10 +295,8 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let mut ring_cells = Vec::new();
     for m in RING_ARMS {
-        let ring_task = ring(m)?;
         for pairs in [MetricPairs::All, MetricPairs::Master] {
-            let mut task = ring_task.clone();
-            task.settings.metric_pairs = pairs;
+            let task = ring::task(m, pairs)?;
             for mode in RING_MODES {
                 ring_cells.push((m, pairs, mode, task.clone()));
             }
