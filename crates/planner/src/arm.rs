@@ -244,6 +244,9 @@ impl<'m> ArmStepper<'m> {
     /// `sigma_min` of the Jacobian at [`ArmStepper::q`]: a certified lower bound at most
     /// `tolerance` (relative, in `[0, 1)`) below the exact value, exact when it comes below
     /// `2 threshold` or with `tolerance = 0` (see `PlannerSettings::sigma_tolerance`).
+    // Every step calls it: left to itself, LLVM stopped inlining it into the plan loop when that
+    // grew, which cost about 40 instructions per arm-step (callgrind).
+    #[inline]
     pub fn sigma_min(&mut self, tolerance: f64, threshold: f64) -> f64 {
         self.monitor
             .update(self.solver.conditioning_matrix(), tolerance, threshold)
