@@ -9,9 +9,10 @@
 //! predicts `q(p_k+1)` with an error of order (L / N)^3, and the corrector's first iteration
 //! leaves one of order (L / N)^6: a predictor-corrector scheme of numerical continuation
 //! (E. L. Allgower and K. Georg, *Introduction to Numerical Continuation Methods*, SIAM 2003),
-//! with a polynomial through past points as the predictor and Newton as the corrector. Where
-//! Newton ends does not depend on the start: it stops within the same tolerance of the same
-//! root.
+//! with a polynomial through past points as the predictor and Newton as the corrector. Newton
+//! still ends within its tolerance of the root it reached from `q_k` (the `paper_example` test
+//! checks every instant against the closed-form IK); the planner drops a prediction that is not
+//! clearly nearer the target than `q_k`, and restarts from `q_k` if the iterations from it fail.
 //!
 //! Progress, not the instant's index, is the abscissa, so slowed (damped) steps, which advance
 //! by less than one segment, keep the extrapolation right.
@@ -50,7 +51,7 @@ impl JointPredictor {
     }
 
     /// The Lagrange weights that extrapolate the recorded instants to progress `p`: the
-    /// quadratic through the last three, the line through the first two, `None` before two
+    /// quadratic through the last three, the line through the only two, `None` before two
     /// instants (a constant is no prediction) or if two recorded instants share a progress.
     /// The weights go with [`JointPredictor::predict`]; they are the same for every arm.
     pub(crate) fn weights(&self, p: f64) -> Option<Weights> {
