@@ -1147,7 +1147,8 @@ pub fn plan(
                     // and its null-space term rides on the first iteration. If the iterations
                     // from the prediction fail (the prediction can land on a singularity to
                     // working precision, where the path's next instant is one), Newton
-                    // restarts from q_k, so that a plan ends as it would without the predictor.
+                    // restarts from q_k: a prediction that goes wrong costs iterations, not the
+                    // plan.
                     if let Some(weights) = &prediction
                         && arm.model.dof() == 6
                         && stepper.move_to(&predictor.predict(i, weights)).is_ok()
