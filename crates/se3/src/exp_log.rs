@@ -247,6 +247,25 @@ mod tests {
         }
     }
 
+    /// The public coefficient makes `I - W/2 + c W^2` the inverse of the left Jacobian, on both
+    /// sides of the series switch and up to a half turn, where it is `1/pi^2`.
+    #[test]
+    fn inverse_left_jacobian_coefficient_inverts_the_left_jacobian() {
+        assert_eq!(inverse_left_jacobian_coefficient(0.0), 1.0 / 12.0);
+        assert_relative_eq!(
+            inverse_left_jacobian_coefficient(PI * PI),
+            1.0 / (PI * PI),
+            max_relative = 1e-15
+        );
+        for &theta in &[1e-8, 1e-3, 0.0999, 0.1001, 0.5, 2.0, 3.1] {
+            let w = Vector3::new(0.6, -0.64, 0.48) * theta;
+            let k = skew(&w);
+            let c = inverse_left_jacobian_coefficient(theta * theta);
+            let product = (Matrix3::identity() - k * 0.5 + k * k * c) * left_jacobian_so3(&w);
+            assert_relative_eq!(product, Matrix3::identity(), epsilon = 1e-14);
+        }
+    }
+
     #[test]
     fn series_and_closed_forms_agree_at_the_switch() {
         // At the switch both branches must agree to a few ulps of the coefficient, else the
