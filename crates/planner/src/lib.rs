@@ -128,6 +128,11 @@ impl Mode {
     pub fn is_open_loop(self) -> bool {
         matches!(self, Mode::OpenLoop | Mode::OpenLoopRk2 | Mode::OpenLoopRk4)
     }
+
+    /// The modes that integrate the joint rates over each segment (Runge-Kutta).
+    pub(crate) fn is_runge_kutta(self) -> bool {
+        matches!(self, Mode::OpenLoopRk2 | Mode::OpenLoopRk4)
+    }
 }
 
 impl fmt::Display for Mode {
@@ -946,6 +951,12 @@ pub fn plan(
     let mut decomposition_now = motion.decomposition.at(0.0);
     let mut desired = motion.world_from_master_grasp_at(&decomposition_now);
     let segments = SegmentTwists::new(motion);
+    // The RK modes' master grasp velocity at the start of the step to come.
+    let mut velocity_now = if settings.mode.is_runge_kutta() {
+        motion.master_grasp_body_velocity(0.0)
+    } else {
+        Twist::zero()
+    };
     let mut q = initial_configurations(system, &desired, initial, settings)?;
     let initial_q = q.clone();
     let mut world_from_tool = vec![Isometry3::identity(); m];
@@ -1073,15 +1084,20 @@ pub fn plan(
             Twist::zero()
         };
         // The RK modes integrate dq/dtau = J^-1 V_tool(tau) over [tau_k, tau_k+1]: the master
-        // grasp frame's velocity at the start, middle and end of the segment.
+        // grasp frame's velocity at the start, middle and end of the segment. The end is the
+        // next segment's start (tau_k+1 becomes tau), so it is carried over: two evaluations
+        // per instant, not three.
         let h = tau_next - tau;
-        let velocities = match settings.mode {
-            Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => [
-                motion.master_grasp_body_velocity(tau),
+        let velocities = if settings.mode.is_runge_kutta() {
+            let start = velocity_now;
+            velocity_now = motion.master_grasp_body_velocity(tau_next);
+            [
+                start,
                 motion.master_grasp_body_velocity(tau + 0.5 * h),
-                motion.master_grasp_body_velocity(tau_next),
-            ],
-            _ => [Twist::zero(); 3],
+                velocity_now,
+            ]
+        } else {
+            [Twist::zero(); 3]
         };
         let mut step_iterations = 0;
         let mut residual_left = 0.0f64;
@@ -1117,14 +1133,20 @@ pub fn plan(
                         .map_err(step_error)?;
                     0
                 }
-                Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => {
+                Mode::OpenLoopRk2 => {
+                    let [start, middle, _] = &velocities;
+                    let (start, middle) =
+                        (system.tool_twist(i, start), system.tool_twist(i, middle));
+                    stepper
+                        .midpoint(&start, &middle, h, gain)
+                        .map_err(step_error)?;
+                    0
+                }
+                Mode::OpenLoopRk4 => {
                     let [start, middle, end] = velocities.map(|v| system.tool_twist(i, &v));
-                    if settings.mode == Mode::OpenLoopRk2 {
-                        stepper.midpoint(&start, &middle, h, gain)
-                    } else {
-                        stepper.rk4(&start, &middle, &end, h, gain)
-                    }
-                    .map_err(step_error)?;
+                    stepper
+                        .rk4(&start, &middle, &end, h, gain)
+                        .map_err(step_error)?;
                     0
                 }
                 Mode::ClosedLoop => {
