@@ -37,15 +37,18 @@ where
 }
 
 /// A rough cost of one plan of `steps` steps in `mode`, in units of one open-loop step of the
-/// same task, for ordering batches: the Jacobian solves a step takes (one open loop and closed
-/// loop, two RK2, four RK4; Newton iterates to convergence, usually in two to three). Only the
-/// order it gives matters; the `plans` bench measures the real ratios (`docs/performance.md`).
+/// same task, for ordering batches: the ratios of the plans' times at N = 1000 on the paper
+/// example in the sweep of `docs/performance.md` (`cargo run --release -p coop-bench --bin
+/// sweep`), rounded. Closed loop adds a residual to the open loop's step; RK2 takes two Jacobian
+/// solves a step and RK4 four; Newton takes one iteration from its predictor and a second
+/// forward kinematics to see that it converged. Only the order matters.
 pub fn plan_cost(steps: usize, mode: Mode) -> f64 {
     let per_step = match mode {
-        Mode::OpenLoop | Mode::ClosedLoop => 1.0,
-        Mode::OpenLoopRk2 => 2.0,
+        Mode::OpenLoop => 1.0,
+        Mode::ClosedLoop => 1.15,
+        Mode::Newton => 2.2,
+        Mode::OpenLoopRk2 => 2.3,
         Mode::OpenLoopRk4 => 4.0,
-        Mode::Newton => 3.0,
     };
     (steps as f64 + 1.0) * per_step
 }
@@ -99,10 +102,20 @@ mod tests {
     }
 
     #[test]
-    fn plan_cost_orders_modes_by_their_solves_per_step() {
-        assert!(plan_cost(1000, Mode::OpenLoopRk4) > plan_cost(1000, Mode::Newton));
-        assert!(plan_cost(1000, Mode::Newton) > plan_cost(1000, Mode::OpenLoopRk2));
-        assert!(plan_cost(1000, Mode::OpenLoopRk2) > plan_cost(1000, Mode::OpenLoop));
+    fn plan_cost_orders_modes_as_the_sweep_measures_them() {
+        let order = [
+            Mode::OpenLoopRk4,
+            Mode::OpenLoopRk2,
+            Mode::Newton,
+            Mode::ClosedLoop,
+            Mode::OpenLoop,
+        ];
+        for pair in order.windows(2) {
+            assert!(
+                plan_cost(1000, pair[0]) > plan_cost(1000, pair[1]),
+                "{pair:?}"
+            );
+        }
         assert!(plan_cost(10_000, Mode::OpenLoop) > plan_cost(1000, Mode::OpenLoopRk4));
     }
 }
