@@ -130,9 +130,37 @@ fn batch_plans() -> Vec<(usize, Mode)> {
         .collect()
 }
 
+/// Multiply-adds in one work unit of the batch's control: as long as the batch's mean plan
+/// (about 1.4 ms on this machine class), so that the control and the batch last alike.
+const CONTROL_UNIT: u64 = 3 << 19;
+
+/// One work unit of the control: four independent chains of multiplications and additions (not
+/// `mul_add`, a libm call without the FMA target feature), no memory, no allocation; only the
+/// core it runs on can hold it up.
+fn control_unit(seed: u64) -> f64 {
+    let mut x = [seed as f64, 1.0, 2.0, 3.0];
+    for _ in 0..CONTROL_UNIT / 4 {
+        for xi in &mut x {
+            *xi = std::hint::black_box(*xi) * 0.999_999 + 1e-9;
+        }
+    }
+    x.iter().sum()
+}
+
+/// The batch's serial and parallel times, and those of its control.
+struct BatchTimings {
+    serial: Timing,
+    parallel: Timing,
+    control_serial: Timing,
+    control_parallel: Timing,
+}
+
 /// Serial and parallel time of the batch (on the pool, the costliest plans first:
-/// `coop::batch`), after checking that both give the same summaries.
-fn batch(task: &Task) -> Result<(Timing, Timing), Box<dyn Error>> {
+/// `coop::batch`), after checking that both give the same summaries; and the same for a
+/// control of `BATCH_PLANS` equal units of pure arithmetic ([`control_unit`]) through the same
+/// pool and scheduler. The control's speed-up is what the machine gives any two-thread job at
+/// the time (its two vCPUs are shared with other tenants): the batch can do no better.
+fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
     let plans = batch_plans();
     let run_serial = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
         Ok(plans
@@ -157,18 +185,69 @@ fn batch(task: &Task) -> Result<(Timing, Timing), Box<dyn Error>> {
     if run_serial()? != run_parallel()? {
         return Err("the parallel batch differs from the serial one".into());
     }
-    // Serial and parallel runs alternate, so that a change in what else the machine runs (its
-    // cores are shared) falls on both medians alike.
-    let (mut serial, mut parallel) = (Vec::new(), Vec::new());
-    for _ in 0..BATCH_REPETITIONS {
-        let start = Instant::now();
-        std::hint::black_box(run_serial()?);
-        serial.push(start.elapsed());
-        let start = Instant::now();
-        std::hint::black_box(run_parallel()?);
-        parallel.push(start.elapsed());
+    let units: Vec<u64> = (0..BATCH_PLANS as u64).collect();
+    let control_serial = || units.iter().map(|&u| control_unit(u)).collect::<Vec<_>>();
+    let control_parallel =
+        || pool.install(|| coop::batch::map_costliest_first(&units, |_| 1.0, |&u| control_unit(u)));
+    if control_serial() != control_parallel() {
+        return Err("the parallel control differs from the serial one".into());
     }
-    Ok((Timing::of(serial), Timing::of(parallel)))
+    // The four runs alternate, so that a change in what else the machine runs falls on all
+    // four medians alike.
+    let mut times: [Vec<Duration>; 4] = Default::default();
+    let mut time = |k: usize, run: &mut dyn FnMut() -> Result<(), Box<dyn Error>>| {
+        let start = Instant::now();
+        let result = run();
+        times[k].push(start.elapsed());
+        result
+    };
+    for _ in 0..BATCH_REPETITIONS {
+        time(0, &mut || {
+            run_serial().map(|r| drop(std::hint::black_box(r)))
+        })?;
+        time(1, &mut || {
+            run_parallel().map(|r| drop(std::hint::black_box(r)))
+        })?;
+        time(2, &mut || {
+            std::hint::black_box(control_serial());
+            Ok(())
+        })?;
+        time(3, &mut || {
+            std::hint::black_box(control_parallel());
+            Ok(())
+        })?;
+    }
+    let [serial, parallel, control_serial, control_parallel] = times.map(Timing::of);
+    Ok(BatchTimings {
+        serial,
+        parallel,
+        control_serial,
+        control_parallel,
+    })
+}
+
+/// The batch's line of the report: its speed-up and its control's.
+fn batch_line(b: &BatchTimings) -> String {
+    let ratio = |a: Duration, b: Duration| a.as_secs_f64() / b.as_secs_f64();
+    format!(
+        "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
+         turn), serially {} and on {BATCH_THREADS} rayon threads {} (medians of \
+         {BATCH_REPETITIONS}; same summaries checked): speed-up {:.2}x; fastest repetitions {} \
+         and {}: {:.2}x. Control, alternating with the batch: {BATCH_PLANS} equal units of pure \
+         arithmetic (no memory) on the same pool, serially {} and on {BATCH_THREADS} threads {}: \
+         {:.2}x; fastest {:.2}x. The control's figure is what this machine's shared vCPUs gave \
+         any two-thread job during the measurement.",
+        format_duration(b.serial.median),
+        format_duration(b.parallel.median),
+        ratio(b.serial.median, b.parallel.median),
+        format_duration(b.serial.fastest),
+        format_duration(b.parallel.fastest),
+        ratio(b.serial.fastest, b.parallel.fastest),
+        format_duration(b.control_serial.median),
+        format_duration(b.control_parallel.median),
+        ratio(b.control_serial.median, b.control_parallel.median),
+        ratio(b.control_serial.fastest, b.control_parallel.fastest),
+    )
 }
 
 fn ring_table(rows: &[RingRow]) -> String {
@@ -329,19 +408,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             format_duration(row.time.median)
         );
     }
-    let (serial, parallel) = batch(&task)?;
-    let batch_line = format!(
-        "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
-         turn), serially {} and on {BATCH_THREADS} rayon threads {} (medians of \
-         {BATCH_REPETITIONS}, the two alternating; same summaries checked): speed-up {:.2}x; \
-         fastest repetitions {} and {}: {:.2}x.",
-        format_duration(serial.median),
-        format_duration(parallel.median),
-        serial.median.as_secs_f64() / parallel.median.as_secs_f64(),
-        format_duration(serial.fastest),
-        format_duration(parallel.fastest),
-        serial.fastest.as_secs_f64() / parallel.fastest.as_secs_f64()
-    );
+    let batch_line = batch_line(&batch(&task)?);
     println!("{batch_line}");
     let ring_table = ring_table(&ring_rows);
     println!("{ring_table}");
