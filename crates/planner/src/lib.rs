@@ -78,7 +78,7 @@ use coop_se3::{Isometry3, MotionDecomposition, Twist, transform_twist};
 pub use arm::{ArmStepper, Joints, MAX_JOINTS};
 pub use conditioning::ConditioningCounts;
 use predictor::JointPredictor;
-use segment::SegmentTwists;
+use segment::{DesiredPoses, SegmentTwists};
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
 
 /// How each step's differentials are formed (see the crate docs).
@@ -947,9 +947,10 @@ pub fn plan(
     }
     let m = system.len();
     let n = settings.steps;
-    // M(tau_k) of eq. (9), kept from one instant to the next for the segment's twist.
-    let mut decomposition_now = motion.decomposition.at(0.0);
-    let mut desired = motion.world_from_master_grasp_at(&decomposition_now);
+    // The desired pose of each instant in closed form, and M(tau_k)'s half turn kept from one
+    // instant to the next for the segment's twist (`segment.rs`).
+    let poses = DesiredPoses::new(motion);
+    let (mut desired, mut half_turn_now) = poses.at(0.0);
     let segments = SegmentTwists::new(motion);
     // The RK modes' master grasp velocity at the start of the step to come.
     let mut velocity_now = if settings.mode.is_runge_kutta() {
@@ -1074,12 +1075,11 @@ pub fn plan(
         } else {
             settings.time_scaling.tau(progress / n as f64)
         };
-        let decomposition_next = motion.decomposition.at(tau_next);
-        let next = motion.world_from_master_grasp_at(&decomposition_next);
+        let (next, half_turn_next) = poses.at(tau_next);
         // The exact body twist of the desired segment, eq. (15a): G(tau_k+1) = G(tau_k) exp(xi),
         // in closed form from M(tau_k) (`segment.rs`).
         let xi_path = if settings.mode == Mode::OpenLoop {
-            segments.twist(&decomposition_now.rotation, tau_next - tau)
+            segments.twist(half_turn_now, tau_next - tau)
         } else {
             Twist::zero()
         };
@@ -1247,7 +1247,7 @@ pub fn plan(
             predictor.record(progress, &q);
         }
         desired = next;
-        decomposition_now = decomposition_next;
+        half_turn_now = half_turn_next;
         tau = tau_next;
         k += 1;
         // Time runs on at t_f / N per step: a slowed plan ends after t_f.
