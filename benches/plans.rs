@@ -1,7 +1,8 @@
 //! Criterion benches of whole plans of the paper's Sec. 4 example (three RX-90L arms), for
-//! N in {40, 400, 1000, 10^4} and each mode (open-loop, closed-loop, newton). Each iteration is
-//! one `coop_planner::plan` call, Step 0 (the initial IK) included, with a visitor that does
-//! nothing. N = 10^5 is only in the sweep (`just bench`), too slow for criterion's sampling.
+//! N in {40, 400, 1000, 10^4, 10^5} and each mode. Each iteration is one `coop_planner::plan`
+//! call, Step 0 (the initial IK) included, with a visitor that does nothing. At N = 10^5 (60 to
+//! 250 ms a plan) criterion takes 10 samples of one plan each (flat sampling), so that the
+//! group stays within a minute.
 //! `plan/N=1/open-loop` is the part of a plan's cost that does not grow with N: Step 0 (each
 //! arm's closed-form IK, forward kinematics and starting SVD), one instant, and the summary's
 //! SVD of each arm. `ring/M=<m>/<mode>` plans the ring tasks of `coop generate ring --arms M`
@@ -19,13 +20,19 @@ use std::time::Duration;
 
 use coop_bench::{paper, ring};
 use coop_planner::{MetricPairs, Mode};
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, SamplingMode, criterion_group, criterion_main};
 
 fn plans(c: &mut Criterion) {
     let task = paper::task();
     for steps in paper::BENCH_STEPS {
         let mut group = c.benchmark_group(format!("plan/N={steps}"));
-        if steps >= 10_000 {
+        if steps >= 100_000 {
+            group
+                .sample_size(10)
+                .sampling_mode(SamplingMode::Flat)
+                .warm_up_time(Duration::from_millis(500))
+                .measurement_time(Duration::from_secs(3));
+        } else if steps >= 10_000 {
             group
                 .sample_size(10)
                 .warm_up_time(Duration::from_millis(500))

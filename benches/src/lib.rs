@@ -254,11 +254,11 @@ pub mod paper {
     use coop::task::Task;
     use coop_planner::{Mode, PlanError, RunSummary, plan};
 
-    /// Step counts N the plan benches time (criterion); the sweep adds [`SWEEP_LARGEST`].
-    pub const BENCH_STEPS: [usize; 4] = [40, 400, 1000, 10_000];
-
-    /// The largest N of the sweep (too slow for criterion's sampling).
+    /// The largest N of the plan benches and of the sweep.
     pub const SWEEP_LARGEST: usize = 100_000;
+
+    /// Step counts N the plan benches time (criterion), those of the sweep.
+    pub const BENCH_STEPS: [usize; 5] = [40, 400, 1000, 10_000, SWEEP_LARGEST];
 
     /// The paper task, with its robots embedded in the library.
     ///
