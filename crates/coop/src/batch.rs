@@ -39,15 +39,16 @@ where
 /// A rough cost of one plan of `steps` steps in `mode`, in units of one open-loop step of the
 /// same task, for ordering batches: the ratios of the plans' times at N = 1000 on the paper
 /// example in the sweep of `docs/performance.md` (`cargo run --release -p coop-bench --bin
-/// sweep`), rounded. Closed loop adds a residual to the open loop's step; RK2 takes two Jacobian
-/// solves a step and RK4 four; Newton takes one iteration from its predictor and a second
-/// forward kinematics to see that it converged. Only the order matters.
+/// sweep`, 2026-12-15), rounded. Closed loop adds a residual to the open loop's step; RK2 takes
+/// two Jacobian solves a step and RK4 four; Newton takes one iteration from its predictor and a
+/// second forward kinematics to see that it converged. Only the order matters; RK2 and Newton
+/// are within 5 % of each other.
 pub fn plan_cost(steps: usize, mode: Mode) -> f64 {
     let per_step = match mode {
         Mode::OpenLoop => 1.0,
-        Mode::ClosedLoop => 1.15,
-        Mode::Newton => 2.2,
-        Mode::OpenLoopRk2 => 2.3,
+        Mode::ClosedLoop => 1.2,
+        Mode::OpenLoopRk2 => 2.2,
+        Mode::Newton => 2.3,
         Mode::OpenLoopRk4 => 4.0,
     };
     (steps as f64 + 1.0) * per_step
@@ -105,8 +106,8 @@ mod tests {
     fn plan_cost_orders_modes_as_the_sweep_measures_them() {
         let order = [
             Mode::OpenLoopRk4,
-            Mode::OpenLoopRk2,
             Mode::Newton,
+            Mode::OpenLoopRk2,
             Mode::ClosedLoop,
             Mode::OpenLoop,
         ];
