@@ -6,9 +6,10 @@ use coop_kinematics::{
     ArmModel, ArmWorkspace, Singular, StepError, solve6, solve6_spherical_wrist,
 };
 use coop_se3::{Isometry3, Matrix6, Twist, Vector3, Vector6, log_se3};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 use crate::conditioning::{ConditioningCounts, SigmaMonitor, exact};
+use crate::householder::HouseholderQr;
 
 /// The most joints per arm the planner takes. Six give eq. (20) as the paper writes it; seven
 /// or eight (redundant arms, an arm on a rail) the least-norm solution with a null-space term.
@@ -18,10 +19,8 @@ pub const MAX_JOINTS: usize = 8;
 /// as a slice.
 pub type Joints = ArrayVec<f64, MAX_JOINTS>;
 
-/// A redundant arm's Jacobian, zero-padded to [`MAX_JOINTS`] columns: padding columns change
-/// neither `J J^T` nor the least-norm solution, whose padding entries stay 0.
-type PaddedJacobian = SMatrix<f64, 6, MAX_JOINTS>;
-type PaddedTranspose = SMatrix<f64, MAX_JOINTS, 6>;
+/// A redundant arm's joint-space vectors, zero-padded to [`MAX_JOINTS`] entries: padding
+/// columns of the Jacobian change neither `J J^T` nor the least-norm solution.
 type PaddedJoints = SVector<f64, MAX_JOINTS>;
 
 /// How joint rates come from a tool twist at the current configuration.
@@ -37,14 +36,12 @@ enum Solver {
         jacobian: Matrix6<f64>,
         wrist_to_tool: Option<Vector3<f64>>,
     },
-    /// More joints: `J^T = Q R` (Householder, fixed size). Then `J = R^T Q^T`, the least-norm
-    /// solution of `J dq = xi` is `dq = Q R^-T xi`, the projector onto the null space is
-    /// `I - Q Q^T`, and `R` (6 x 6) has the singular values of `J`, which the conditioning check
-    /// reads. No normal equations: `J J^T` would square the condition number.
-    Redundant {
-        q_factor: PaddedTranspose,
-        r: Matrix6<f64>,
-    },
+    /// More joints: `J^T = Q R` (Householder, fixed size, `Q` kept as its reflectors:
+    /// `householder.rs`). Then `J = R^T Q^T`, the least-norm solution of `J dq = xi` is
+    /// `dq = Q R^-T xi`, the projector onto the null space is `I - Q Q^T`, and `R` (6 x 6) has
+    /// the singular values of `J`, which the conditioning check reads. No normal equations:
+    /// `J J^T` would square the condition number.
+    Redundant(HouseholderQr),
 }
 
 impl Solver {
@@ -55,20 +52,19 @@ impl Solver {
                 wrist_to_tool: model.wrist_to_tool(ws),
             });
         }
-        let mut j = PaddedJacobian::zeros();
-        model.base_aligned_jacobian_columns_into(ws, &mut j.as_mut_slice()[..6 * model.dof()])?;
-        let qr = j.transpose().qr();
-        Ok(Self::Redundant {
-            q_factor: qr.q(),
-            r: qr.r(),
-        })
+        let mut columns = [[0.0; 6]; MAX_JOINTS];
+        model.base_aligned_jacobian_columns_into(
+            ws,
+            &mut columns.as_flattened_mut()[..6 * model.dof()],
+        )?;
+        Ok(Self::Redundant(HouseholderQr::new(&columns)))
     }
 
     /// The 6 x 6 matrix whose singular values are the Jacobian's.
     fn conditioning_matrix(&self) -> &Matrix6<f64> {
         match self {
             Self::Square { jacobian, .. } => jacobian,
-            Self::Redundant { r, .. } => r,
+            Self::Redundant(qr) => qr.r(),
         }
     }
 
@@ -109,18 +105,19 @@ impl Solver {
                 wrist_to_tool: Some(r),
             } => Ok(joints(solve6_spherical_wrist(jacobian, r, rhs)?.as_slice())),
             Self::Square { jacobian, .. } => Ok(joints(solve6(jacobian, rhs)?.as_slice())),
-            Self::Redundant { q_factor, r } if lambda2 > 0.0 => {
+            Self::Redundant(qr) if lambda2 > 0.0 => {
                 // J = R^T Q^T: J J^T = R^T R, J^T = Q R.
+                let r = qr.r();
                 let normal = r.tr_mul(r) + Matrix6::identity() * lambda2;
                 let y = normal
                     .cholesky()
                     .ok_or_else(|| not_positive(&normal))?
                     .solve(rhs);
-                let z = z();
-                let dq = q_factor * (r * y) + (z - q_factor * (q_factor.transpose() * z));
-                Ok(joints(&dq.as_slice()[..n]))
+                let dq = qr.range_plus_null(&(r * y), &z().into());
+                Ok(joints(&dq[..n]))
             }
-            Self::Redundant { q_factor, r } => {
+            Self::Redundant(qr) => {
+                let r = qr.r();
                 let singular = || {
                     let diagonal = r.diagonal().map(f64::abs);
                     Singular {
@@ -133,9 +130,8 @@ impl Solver {
                     .tr_solve_upper_triangular(rhs)
                     .filter(|u| u.iter().all(|x| x.is_finite()))
                     .ok_or_else(singular)?;
-                let z = z();
-                let dq = q_factor * u + (z - q_factor * (q_factor.transpose() * z));
-                Ok(joints(&dq.as_slice()[..n]))
+                let dq = qr.range_plus_null(&u, &z().into());
+                Ok(joints(&dq[..n]))
             }
         }
     }

@@ -60,6 +60,7 @@
 
 mod arm;
 mod conditioning;
+mod householder;
 mod jacobi_svd;
 mod predictor;
 mod segment;

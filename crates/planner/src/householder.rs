@@ -1,0 +1,233 @@
+//! The QR factorisation of a redundant arm's `J^T` (zero-padded to 8 x 6), kept as six
+//! Householder reflectors, and the two products the step needs of it.
+//!
+//! For `n > 6` joints the planner solves `J dq = xi` in the least-norm sense and adds a motion in
+//! the null space of `J` (`arm.rs`). With `J^T = Q R` (`Q` 8 x 6 with orthonormal columns, `R`
+//! 6 x 6 upper triangular) and `Q_full = H_0 H_1 ... H_5` the 8 x 8 orthogonal matrix whose first
+//! six columns are `Q`,
+//!
+//! ```text
+//! dq = Q u + (I - Q Q^T) z = Q_full [u; (Q_full^T z)_6..8],    u = R^-T xi,
+//! ```
+//!
+//! so one sweep of the reflectors over `z` and one back give the whole rate, and `Q` is never
+//! formed. This is LAPACK's `dgeqr2` (Golub and Van Loan, "Matrix Computations", 4th ed.,
+//! Algorithm 5.2.1) in fixed size: `H_k = I - tau_k v_k v_k^T` with `v_k` zero above entry `k`
+//! and 1 at it. nalgebra's generic QR, with its `Q` formed, was about 6,100 of the 11,200
+//! instructions of a Panda's open-loop arm-step (callgrind of `coop plan
+//! tasks/two-pandas-tray.toml --steps 1000 --mode open-loop`, the command of
+//! docs/performance.md).
+//!
+//! Padding rows (joints past the arm's `n`) are zero in `J^T`; the reflectors then leave those
+//! entries alone (their `v_k` entries are 0), so the padding's rates are `z`'s, which the
+//! caller drops.
+
+use coop_se3::{Matrix6, Vector6};
+
+/// Rows of the padded `J^T`: the planner's `MAX_JOINTS`.
+const ROWS: usize = 8;
+
+/// `J^T = Q R` of a 6 x [`ROWS`] (padded) Jacobian.
+#[derive(Clone, Debug)]
+pub(crate) struct HouseholderQr {
+    /// Column `k`: `R`'s column `k` in entries `0..=k` and `v_k` below (its 1 at `k` not
+    /// stored), as LAPACK keeps them.
+    a: [[f64; ROWS]; 6],
+    /// `tau_k`: 0 when column `k` was already triangular (no reflection).
+    tau: [f64; 6],
+    /// `R`: its singular values are `J`'s.
+    r: Matrix6<f64>,
+}
+
+impl HouseholderQr {
+    /// Factors `J^T`; `columns[j]` is the Jacobian's column `j` (a joint's 6-vector), zero for
+    /// padding joints.
+    pub(crate) fn new(columns: &[[f64; 6]; ROWS]) -> Self {
+        // a[k] is column k of J^T (row k of J), factored in place.
+        let mut a: [[f64; ROWS]; 6] =
+            std::array::from_fn(|k| std::array::from_fn(|i| columns[i][k]));
+        let mut tau = [0.0; 6];
+        // One const-generic call per column, as `conditioning::ldl6_column`: with constant
+        // trip counts the loops unroll and the factor stays in registers.
+        factor_column::<0>(&mut a, &mut tau);
+        factor_column::<1>(&mut a, &mut tau);
+        factor_column::<2>(&mut a, &mut tau);
+        factor_column::<3>(&mut a, &mut tau);
+        factor_column::<4>(&mut a, &mut tau);
+        factor_column::<5>(&mut a, &mut tau);
+        let r = Matrix6::from_fn(|i, j| if i <= j { a[j][i] } else { 0.0 });
+        Self { a, tau, r }
+    }
+
+    /// `R`.
+    pub(crate) fn r(&self) -> &Matrix6<f64> {
+        &self.r
+    }
+
+    /// `Q u + (I - Q Q^T) z`: `u` along the rows of `J`, `z` projected onto `J`'s null space.
+    pub(crate) fn range_plus_null(&self, u: &Vector6<f64>, z: &[f64; ROWS]) -> [f64; ROWS] {
+        let (a, tau) = (&self.a, &self.tau);
+        let mut w = *z;
+        // Q_full^T z = H_5 ... H_0 z.
+        reflect::<0>(&a[0], tau[0], &mut w);
+        reflect::<1>(&a[1], tau[1], &mut w);
+        reflect::<2>(&a[2], tau[2], &mut w);
+        reflect::<3>(&a[3], tau[3], &mut w);
+        reflect::<4>(&a[4], tau[4], &mut w);
+        reflect::<5>(&a[5], tau[5], &mut w);
+        w[..6].copy_from_slice(u.as_slice());
+        // Q_full w = H_0 ... H_5 w.
+        reflect::<5>(&a[5], tau[5], &mut w);
+        reflect::<4>(&a[4], tau[4], &mut w);
+        reflect::<3>(&a[3], tau[3], &mut w);
+        reflect::<2>(&a[2], tau[2], &mut w);
+        reflect::<1>(&a[1], tau[1], &mut w);
+        reflect::<0>(&a[0], tau[0], &mut w);
+        w
+    }
+}
+
+/// Step `K` of the factorisation: the reflector that zeroes column `K` below its diagonal,
+/// applied to the columns after it.
+#[allow(clippy::needless_range_loop)] // indices as in the formulas, with constant bounds
+#[inline(always)]
+fn factor_column<const K: usize>(a: &mut [[f64; ROWS]; 6], tau: &mut [f64; 6]) {
+    let alpha = a[K][K];
+    let mut sigma = 0.0;
+    for i in K + 1..ROWS {
+        sigma += a[K][i] * a[K][i];
+    }
+    if sigma == 0.0 {
+        // Already triangular: H_K = I (R's diagonal keeps alpha's sign).
+        return;
+    }
+    // beta has the opposite sign of alpha, so alpha - beta does not cancel.
+    let norm = (alpha * alpha + sigma).sqrt();
+    let beta = if alpha >= 0.0 { -norm } else { norm };
+    let scale = 1.0 / (alpha - beta);
+    for i in K + 1..ROWS {
+        a[K][i] *= scale;
+    }
+    tau[K] = (beta - alpha) / beta;
+    a[K][K] = beta;
+    let (done, rest) = a.split_at_mut(K + 1);
+    for column in rest {
+        reflect::<K>(&done[K], tau[K], column);
+    }
+}
+
+/// `x <- (I - tau v v^T) x` for the reflector `K`: `v` 1 at `K`, 0 above it, and `column[i]`
+/// below it.
+#[allow(clippy::needless_range_loop)] // indices as in the formulas, with constant bounds
+#[inline(always)]
+fn reflect<const K: usize>(column: &[f64; ROWS], tau: f64, x: &mut [f64; ROWS]) {
+    if tau == 0.0 {
+        return;
+    }
+    let mut dot = x[K];
+    for i in K + 1..ROWS {
+        dot += column[i] * x[i];
+    }
+    let t = tau * dot;
+    x[K] -= t;
+    for i in K + 1..ROWS {
+        x[i] -= t * column[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+    use nalgebra::{SMatrix, SVector};
+    use proptest::prelude::*;
+
+    type Jacobian = SMatrix<f64, 6, ROWS>;
+
+    fn jacobian(joints: usize) -> impl Strategy<Value = Jacobian> {
+        prop::collection::vec(-2.0..2.0f64, 6 * ROWS).prop_map(move |entries| {
+            Jacobian::from_fn(|i, c| if c < joints { entries[6 * c + i] } else { 0.0 })
+        })
+    }
+
+    fn columns(j: &Jacobian) -> [[f64; 6]; ROWS] {
+        std::array::from_fn(|c| std::array::from_fn(|i| j[(i, c)]))
+    }
+
+    /// `Q_full` as a matrix, from its action on the unit vectors.
+    fn q_full(qr: &HouseholderQr) -> SMatrix<f64, ROWS, ROWS> {
+        SMatrix::<f64, ROWS, ROWS>::from_fn(|i, c| {
+            // Q_full e_c: the second sweep of range_plus_null alone.
+            let mut x = [0.0; ROWS];
+            x[c] = 1.0;
+            let (a, tau) = (&qr.a, &qr.tau);
+            reflect::<5>(&a[5], tau[5], &mut x);
+            reflect::<4>(&a[4], tau[4], &mut x);
+            reflect::<3>(&a[3], tau[3], &mut x);
+            reflect::<2>(&a[2], tau[2], &mut x);
+            reflect::<1>(&a[1], tau[1], &mut x);
+            reflect::<0>(&a[0], tau[0], &mut x);
+            x[i]
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// `Q_full` is orthogonal, `J^T = Q R` with `R` upper triangular, and the rate is the
+        /// least-norm solution plus the projection of `z` onto the null space: `J dq = xi`, and
+        /// `dq` minus the least-norm solution is `z`'s null-space part. Against nalgebra's QR
+        /// and the pseudo-inverse, for 7 and 8 joints (the padding's rate is `z`'s).
+        #[test]
+        fn the_factors_and_the_rate_are_those_of_the_least_norm_solution(
+            (joints, j) in (7..=ROWS).prop_flat_map(|n| (Just(n), jacobian(n))),
+            xi in prop::array::uniform6(-1.0..1.0f64),
+            z in prop::array::uniform8(-1.0..1.0f64),
+        ) {
+            let sigma_min = j.singular_values().min();
+            prop_assume!(sigma_min > 1e-3);
+            let qr = HouseholderQr::new(&columns(&j));
+            let q = q_full(&qr);
+            let identity = SMatrix::<f64, ROWS, ROWS>::identity();
+            prop_assert!((q.transpose() * q - identity).norm() < 1e-14);
+            let r = qr.r();
+            prop_assert!((0..6).all(|i| (0..i).all(|c| r[(i, c)] == 0.0)));
+            let q6 = q.fixed_columns::<6>(0).into_owned();
+            prop_assert!((q6 * r - j.transpose()).norm() < 1e-14 * (1.0 + j.norm()));
+            let reference = j.transpose().qr();
+            prop_assert!(
+                (r.tr_mul(r) - reference.r().tr_mul(&reference.r())).norm()
+                    < 1e-13 * (1.0 + j.norm_squared())
+            );
+
+            let xi = Vector6::from(xi);
+            let u = r.tr_solve_upper_triangular(&xi).unwrap();
+            let dq = SVector::<f64, ROWS>::from(qr.range_plus_null(&u, &z));
+            let scale = 1.0 + xi.norm() / sigma_min;
+            prop_assert!((j * dq - xi).norm() < 1e-12 * scale);
+            let pinv = j.pseudo_inverse(1e-300).unwrap();
+            let least_norm = pinv * xi;
+            let z = SVector::<f64, ROWS>::from(z);
+            let null = z - pinv * (j * z);
+            prop_assert!((dq - least_norm - null).norm() < 1e-12 * (scale + z.norm()));
+            for padding in joints..ROWS {
+                prop_assert!(dq[padding] == z[padding], "{dq:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_already_triangular_column_takes_no_reflection() {
+        // J^T with column 0 = e_0: no reflection for k = 0, R's diagonal keeps the sign.
+        let mut j = Jacobian::zeros();
+        for k in 0..6 {
+            j[(k, k)] = -1.0 - k as f64;
+        }
+        j[(3, 6)] = 0.5;
+        let qr = HouseholderQr::new(&columns(&j));
+        assert_eq!(qr.tau[0], 0.0);
+        assert_eq!(qr.r()[(0, 0)], -1.0);
+        assert!((qr.r().tr_mul(qr.r()) - j * j.transpose()).norm() < 1e-14);
+    }
+}
