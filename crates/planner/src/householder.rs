@@ -66,24 +66,35 @@ impl HouseholderQr {
 
     /// `Q u + (I - Q Q^T) z`: `u` along the rows of `J`, `z` projected onto `J`'s null space.
     pub(crate) fn range_plus_null(&self, u: &Vector6<f64>, z: &[f64; ROWS]) -> [f64; ROWS] {
-        let (a, tau) = (&self.a, &self.tau);
         let mut w = *z;
-        // Q_full^T z = H_5 ... H_0 z.
-        reflect::<0>(&a[0], tau[0], &mut w);
-        reflect::<1>(&a[1], tau[1], &mut w);
-        reflect::<2>(&a[2], tau[2], &mut w);
-        reflect::<3>(&a[3], tau[3], &mut w);
-        reflect::<4>(&a[4], tau[4], &mut w);
-        reflect::<5>(&a[5], tau[5], &mut w);
+        self.apply_q_full_transpose(&mut w);
         w[..6].copy_from_slice(u.as_slice());
-        // Q_full w = H_0 ... H_5 w.
-        reflect::<5>(&a[5], tau[5], &mut w);
-        reflect::<4>(&a[4], tau[4], &mut w);
-        reflect::<3>(&a[3], tau[3], &mut w);
-        reflect::<2>(&a[2], tau[2], &mut w);
-        reflect::<1>(&a[1], tau[1], &mut w);
-        reflect::<0>(&a[0], tau[0], &mut w);
+        self.apply_q_full(&mut w);
         w
+    }
+
+    /// `x <- Q_full^T x = H_5 ... H_0 x`.
+    #[inline(always)]
+    fn apply_q_full_transpose(&self, x: &mut [f64; ROWS]) {
+        let (a, tau) = (&self.a, &self.tau);
+        reflect::<0>(&a[0], tau[0], x);
+        reflect::<1>(&a[1], tau[1], x);
+        reflect::<2>(&a[2], tau[2], x);
+        reflect::<3>(&a[3], tau[3], x);
+        reflect::<4>(&a[4], tau[4], x);
+        reflect::<5>(&a[5], tau[5], x);
+    }
+
+    /// `x <- Q_full x = H_0 ... H_5 x`.
+    #[inline(always)]
+    fn apply_q_full(&self, x: &mut [f64; ROWS]) {
+        let (a, tau) = (&self.a, &self.tau);
+        reflect::<5>(&a[5], tau[5], x);
+        reflect::<4>(&a[4], tau[4], x);
+        reflect::<3>(&a[3], tau[3], x);
+        reflect::<2>(&a[2], tau[2], x);
+        reflect::<1>(&a[1], tau[1], x);
+        reflect::<0>(&a[0], tau[0], x);
     }
 }
 
@@ -158,16 +169,9 @@ mod tests {
     /// `Q_full` as a matrix, from its action on the unit vectors.
     fn q_full(qr: &HouseholderQr) -> SMatrix<f64, ROWS, ROWS> {
         SMatrix::<f64, ROWS, ROWS>::from_fn(|i, c| {
-            // Q_full e_c: the second sweep of range_plus_null alone.
             let mut x = [0.0; ROWS];
             x[c] = 1.0;
-            let (a, tau) = (&qr.a, &qr.tau);
-            reflect::<5>(&a[5], tau[5], &mut x);
-            reflect::<4>(&a[4], tau[4], &mut x);
-            reflect::<3>(&a[3], tau[3], &mut x);
-            reflect::<2>(&a[2], tau[2], &mut x);
-            reflect::<1>(&a[1], tau[1], &mut x);
-            reflect::<0>(&a[0], tau[0], &mut x);
+            qr.apply_q_full(&mut x);
             x[i]
         })
     }

@@ -188,6 +188,31 @@ mod tests {
         (vector3(2.0), vector3(3.0)).prop_map(|(t, w)| Isometry3::new(t, w))
     }
 
+    /// Motions with any axis, angles from 0 to pi (both ends included), any initial frame and
+    /// any F.
+    fn motion() -> impl Strategy<Value = Motion> {
+        (
+            pose(),
+            pose(),
+            vector3(1.5),
+            vector3(1.0).prop_filter("an axis", |v| v.norm() > 1e-3),
+            prop_oneof![Just(0.0), 0.0..1e-8f64, 0.0..PI, Just(PI)],
+        )
+            .prop_map(
+                |(world_from_frame_initial, frame_from_master_grasp, translation, axis, angle)| {
+                    Motion {
+                        world_from_frame_initial,
+                        decomposition: MotionDecomposition {
+                            translation,
+                            axis: Unit::new_normalize(axis),
+                            angle,
+                        },
+                        frame_from_master_grasp,
+                    }
+                },
+            )
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(512))]
 
@@ -195,23 +220,11 @@ mod tests {
         /// any axis, angles from 0 to pi (both ends included), any F and any segment of [0, 1].
         #[test]
         fn the_closed_form_is_the_log_of_the_segment(
-            world_from_frame_initial in pose(),
-            frame_from_master_grasp in pose(),
-            translation in vector3(1.5),
-            axis in vector3(1.0).prop_filter("an axis", |v| v.norm() > 1e-3),
-            angle in prop_oneof![Just(0.0), 0.0..1e-8f64, 0.0..PI, Just(PI)],
+            motion in motion(),
             tau in 0.0..1.0f64,
             dtau in prop_oneof![0.0..1e-5f64, 0.0..0.05f64, 0.0..1.0f64],
         ) {
-            let motion = Motion {
-                world_from_frame_initial,
-                decomposition: MotionDecomposition {
-                    translation,
-                    axis: Unit::new_normalize(axis),
-                    angle,
-                },
-                frame_from_master_grasp,
-            };
+            let angle = motion.decomposition.angle;
             let dtau = dtau.min(1.0 - tau);
             // A half turn's log is defined only up to the axis's sign.
             prop_assume!(dtau * angle < PI - 1e-6);
@@ -223,7 +236,9 @@ mod tests {
             );
             // The poses' rounding (products of isometries with translations up to a few m)
             // against the closed form's.
-            let scale = 1.0 + frame_from_master_grasp.translation.vector.norm() + translation.norm();
+            let scale = 1.0
+                + motion.frame_from_master_grasp.translation.vector.norm()
+                + motion.decomposition.translation.norm();
             prop_assert!((got.w - expected.w).norm() <= 1e-14, "{got:?} vs {expected:?}");
             prop_assert!((got.v - expected.v).norm() <= 2e-14 * scale, "{got:?} vs {expected:?}");
         }
@@ -233,28 +248,15 @@ mod tests {
         /// turn is that of `M(tau)`'s quaternion.
         #[test]
         fn the_closed_form_pose_is_the_product_of_eq_10(
-            world_from_frame_initial in pose(),
-            frame_from_master_grasp in pose(),
-            translation in vector3(1.5),
-            axis in vector3(1.0).prop_filter("an axis", |v| v.norm() > 1e-3),
-            angle in prop_oneof![Just(0.0), 0.0..1e-8f64, 0.0..PI, Just(PI)],
+            motion in motion(),
             tau in prop_oneof![Just(0.0), 0.0..1.0f64, Just(1.0)],
         ) {
-            let motion = Motion {
-                world_from_frame_initial,
-                decomposition: MotionDecomposition {
-                    translation,
-                    axis: Unit::new_normalize(axis),
-                    angle,
-                },
-                frame_from_master_grasp,
-            };
             let (got, half) = DesiredPoses::new(&motion).at(tau);
             let expected = motion.world_from_master_grasp(tau);
             let scale = 1.0
-                + world_from_frame_initial.translation.vector.norm()
-                + frame_from_master_grasp.translation.vector.norm()
-                + translation.norm();
+                + motion.world_from_frame_initial.translation.vector.norm()
+                + motion.frame_from_master_grasp.translation.vector.norm()
+                + motion.decomposition.translation.norm();
             let rotation_error = got.rotation.angle_to(&expected.rotation);
             prop_assert!(rotation_error <= 1e-15, "{got:?} vs {expected:?}");
             prop_assert!((got.rotation.norm() - 1.0).abs() <= 1e-15, "{got:?}");
