@@ -24,8 +24,10 @@
 
 use coop_se3::{Matrix6, Vector6};
 
-/// Rows of the padded `J^T`: the planner's `MAX_JOINTS`.
-const ROWS: usize = 8;
+use crate::MAX_JOINTS;
+
+/// Rows of the padded `J^T`.
+const ROWS: usize = MAX_JOINTS;
 
 /// `J^T = Q R` of a 6 x [`ROWS`] (padded) Jacobian.
 #[derive(Clone, Debug)]
