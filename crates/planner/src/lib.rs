@@ -194,12 +194,7 @@ impl Motion {
 
     /// `G^A(tau)`, the master grasp frame in the world at normalised time `tau` (eq. 10).
     pub fn world_from_master_grasp(&self, tau: f64) -> Isometry3<f64> {
-        self.world_from_master_grasp_at(&self.decomposition.at(tau))
-    }
-
-    /// `G^A` where `M(tau)` is `m` (`self.decomposition.at(tau)`).
-    fn world_from_master_grasp_at(&self, m: &Isometry3<f64>) -> Isometry3<f64> {
-        self.world_from_frame_initial * m * self.frame_from_master_grasp
+        self.world_from_frame_initial * self.decomposition.at(tau) * self.frame_from_master_grasp
     }
 
     /// The master grasp frame's body velocity `(G^-1 dG/dtau)^vee` at `tau`: M's body velocity
