@@ -42,7 +42,6 @@
 
 use coop_se3::{Matrix6, Vector6};
 
-use crate::block_pd::{Verdict, block_pd_solve};
 use crate::jacobi_svd::smallest_singular;
 
 /// Tracks one arm's smallest singular value of its body Jacobian.
@@ -113,19 +112,10 @@ impl SigmaMonitor {
             // tolerance below it, which is still a valid report and far cheaper than an SVD.
             for fraction in [0.0625, 1.0] {
                 let lower = upper * (1.0 - fraction * tolerance);
-                if lower < 2.0 * threshold {
-                    continue;
-                }
-                // The division-free block test first: its chain of dependent operations is
-                // about half the L D L^T's; the L D L^T decides what it cannot (block_pd).
-                let shift = lower * lower;
-                let a = gram_lower(j, shift);
-                let solved = match block_pd_solve(&a, shift, &self.v) {
-                    Verdict::Proved(w) => Some(w),
-                    Verdict::Refuted => None,
-                    Verdict::Unknown => ldl6(&a).map(|factors| ldl6_solve(&factors, &self.v)),
-                };
-                if let Some(w) = solved {
+                if lower >= 2.0 * threshold
+                    && let Some(factors) = ldl6(&gram_lower(j, lower * lower))
+                {
+                    let w = ldl6_solve(&factors, &self.v);
                     let norm = w.norm();
                     if norm.is_finite() && norm > 0.0 {
                         self.v = w / norm;

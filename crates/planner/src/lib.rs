@@ -59,7 +59,6 @@
 #![deny(missing_docs)]
 
 mod arm;
-mod block_pd;
 mod conditioning;
 mod householder;
 mod jacobi_svd;
