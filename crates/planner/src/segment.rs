@@ -23,8 +23,8 @@
 //! `sin(theta)` come from `M(tau_k)`'s half turn ([`HalfTurn`]), which the planner keeps from
 //! the instant before: the twist is about 40 floating-point operations (about 100 instructions
 //! an instant by callgrind, where the product of the two poses and a logarithm took about 160),
-//! and it does not wait for `M(tau_k+1)`'s sine and cosine. The arms of an instant share this work, so
-//! it weighs most on plans of few arms (docs/performance.md, "Linear in m").
+//! and it does not wait for `M(tau_k+1)`'s sine and cosine. The arms of an instant share this
+//! work, so it weighs most on plans of few arms (docs/performance.md, "Linear in m").
 //!
 //! The desired pose of each instant, `G(tau) = W M(tau) F` (W = `world_from_F(0)`, F =
 //! `F_from_master_grasp`), is in closed form too ([`DesiredPoses`]). `M(tau)`'s quaternion is
