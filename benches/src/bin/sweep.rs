@@ -1,7 +1,7 @@
 //! The step-count sweep behind `just bench`: plans the paper's Sec. 4 example (three RX-90L
 //! arms) for N in {40, 400, 1000, 10^4, 10^5} in each mode, times each plan with
-//! `std::time::Instant` (the median and the fastest of a few repetitions, taken in rounds over
-//! the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p, Newton's
+//! `std::time::Instant` (the median and the fastest of a few repetitions of at least 50 ms
+//! each, taken in rounds over the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p, Newton's
 //! iterations per instant), the same
 //! for the ring tasks of `coop generate ring` (M = 2 to 64 arms), the spread of the time per
 //! arm-step over N and over M, and a 2-thread batch against a serial one; writes them into
@@ -92,35 +92,68 @@ impl RingRow {
     }
 }
 
+/// How long one timed repetition of a cell lasts at least: a cell whose plan is shorter runs it
+/// several times per repetition (see [`interleaved_timings`]).
+const SAMPLE_WINDOW: Duration = Duration::from_millis(50);
+
+/// The most plans in one repetition (a bound for plans far shorter than [`SAMPLE_WINDOW`]).
+const MAX_PLANS_PER_SAMPLE: u32 = 10_000;
+
 /// The median and the fastest wall time of each cell's plans, measured in rounds: after one
-/// untimed plan of every cell, each round times one plan of every cell that still needs
+/// untimed plan of every cell, each round times one repetition of every cell that still needs
 /// repetitions, so the repetitions of a cell are spread over the whole measurement. The
 /// machine's cores are shared, and what else runs on them changes within seconds; timing a
 /// cell's repetitions back to back put such a change on one row of the table only (on
 /// 2026-12-15 one run of the old sweep read 413 ns per arm-step at N = 400 and 381 at 10^5,
 /// another 279 and 229). While another tenant holds this core a plan runs up to about twice as
-/// slow, so medians of a few repetitions still move by tens of percent between runs; the
-/// fastest repetition is the plan's cost with the core to itself.
+/// slow.
+///
+/// A repetition lasts at least `window`: a cell whose untimed plan took less runs
+/// `ceil(window / that time)` plans per repetition (at most [`MAX_PLANS_PER_SAMPLE`]) and
+/// counts their mean. A plan of 0.3 ms timed alone catches the host in one state, busy or
+/// not, while one of 60 ms averages over both, so with one plan per repetition the short rows'
+/// medians swung more than the long rows' (the open loop's spread over N read 1.10 to 1.24 in
+/// the sweeps of 2026-12-15 before this); with equal windows every row sees the host alike.
+/// The fastest repetition is then the cost with the core to itself over a whole window.
 fn interleaved_timings<C>(
     cells: &[C],
     repetitions: impl Fn(&C) -> usize,
+    window: Duration,
     mut plan: impl FnMut(&C) -> Result<(), Box<dyn Error>>,
 ) -> Result<Vec<Timing>, Box<dyn Error>> {
+    let mut plans_per_sample = Vec::with_capacity(cells.len());
     for cell in cells {
+        let start = Instant::now();
         plan(cell)?;
+        plans_per_sample.push(plans_per_window(start.elapsed(), window));
     }
     let rounds = cells.iter().map(&repetitions).max().unwrap_or(0);
     let mut times: Vec<Vec<Duration>> = vec![Vec::new(); cells.len()];
     for round in 0..rounds {
-        for (cell, cell_times) in cells.iter().zip(&mut times) {
+        for ((cell, cell_times), &plans) in cells.iter().zip(&mut times).zip(&plans_per_sample) {
             if round < repetitions(cell) {
                 let start = Instant::now();
-                plan(cell)?;
-                cell_times.push(start.elapsed());
+                for _ in 0..plans {
+                    plan(cell)?;
+                }
+                cell_times.push(start.elapsed() / plans);
             }
         }
     }
     Ok(times.into_iter().map(Timing::of).collect())
+}
+
+/// Plans of `once` each that fill `window`: at least 1, at most [`MAX_PLANS_PER_SAMPLE`].
+fn plans_per_window(once: Duration, window: Duration) -> u32 {
+    if once >= window {
+        return 1;
+    }
+    let plans = (window.as_secs_f64() / once.as_secs_f64()).ceil();
+    if plans.is_finite() {
+        (plans as u32).clamp(1, MAX_PLANS_PER_SAMPLE)
+    } else {
+        MAX_PLANS_PER_SAMPLE
+    }
 }
 
 /// The batch: the paper example at N = 1000 in each mode in turn, `BATCH_PLANS` plans.
@@ -339,6 +372,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let times = interleaved_timings(
         &cells,
         |&(_, repetitions, _)| repetitions,
+        SAMPLE_WINDOW,
         |&(steps, _, mode)| {
             std::hint::black_box(paper::plan_once(&task, steps, mode)?);
             Ok(())
@@ -384,6 +418,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let ring_times = interleaved_timings(
         &ring_cells,
         |_| RING_REPETITIONS,
+        SAMPLE_WINDOW,
         |(_, _, mode, task)| {
             std::hint::black_box(paper::plan_once(task, RING_STEPS, *mode)?);
             Ok(())
@@ -580,9 +615,11 @@ fn section(
          - What: whole plans of the paper's Sec. 4 example ({arms} RX-90L arms,\n  \
          `Task::paper_example()`, Step 0 included, a visitor that does nothing); the median wall\n  \
          time (`std::time::Instant`) of the repetitions given, after one untimed plan, taken in\n  \
-         rounds (each round times one plan of every row) so that a busy spell of the shared\n  \
-         machine falls on every row alike, and the fastest repetition (the plan's cost while\n  \
-         nothing else holds up its core). Time per arm-step is the time per plan over N x {arms}.\n  \
+         rounds (each round times one repetition of every row) so that a busy spell of the\n  \
+         shared machine falls on every row alike, and the fastest repetition (the plan's cost\n  \
+         while nothing else holds up its core). A repetition lasts at least {} ms: a shorter\n  \
+         plan runs as many times as fill it, and their mean counts. Time per arm-step is the\n  \
+         time per plan over N x {arms}.\n  \
          Iterations per instant (Newton): the most any arm took at an instant, averaged over the\n  \
          plan.\n  \
          These are sweep figures; the criterion benches (`cargo bench -p coop-bench --bench\n  \
@@ -597,7 +634,8 @@ fn section(
          \n\
          Arm count: the ring tasks of `coop generate ring --arms M` (M RX-90L around a round table\n\
          carrying a disc, motion on the disc's centre), N = {RING_STEPS}, the median of\n\
-         {RING_REPETITIONS} plans after one untimed plan, in rounds as above; time per arm-step is the time per plan\n\
+         {RING_REPETITIONS} repetitions after one untimed plan, in rounds and windows as above;\n\
+         time per arm-step is the time per plan\n\
          over N x M. Metric pairs `all` sums eps_p and eps_o over the m (m - 1) / 2 pairs (the\n\
          paper's definition, O(m^2) per instant); `master` over the master's m - 1 pairs\n\
          (`[planner] metric_pairs`).\n\
@@ -607,7 +645,8 @@ fn section(
          \n\
          {batch_line}\n",
         utc_date(SystemTime::now()),
-        cpu_model()
+        cpu_model(),
+        SAMPLE_WINDOW.as_millis()
     )
 }
 
@@ -745,6 +784,7 @@ mod tests {
         let timings = interleaved_timings(
             &cells,
             |&(_, repetitions)| repetitions,
+            Duration::ZERO,
             |&(name, _)| {
                 calls.push(name);
                 Ok(())
@@ -758,11 +798,42 @@ mod tests {
     }
 
     #[test]
+    fn short_plans_run_several_times_per_repetition() {
+        // An instant closure against an hour's window: every repetition runs the cap.
+        let mut calls = 0u32;
+        let timings = interleaved_timings(
+            &[()],
+            |_| 2,
+            Duration::from_secs(3600),
+            |_| {
+                calls += 1;
+                Ok(())
+            },
+        )
+        .expect("no plan fails");
+        assert_eq!(calls, 1 + 2 * MAX_PLANS_PER_SAMPLE);
+        assert_eq!(timings.len(), 1);
+        assert_eq!(
+            plans_per_window(Duration::from_millis(60), SAMPLE_WINDOW),
+            1
+        );
+        assert_eq!(
+            plans_per_window(Duration::from_micros(300), SAMPLE_WINDOW),
+            167
+        );
+        assert_eq!(
+            plans_per_window(Duration::ZERO, SAMPLE_WINDOW),
+            MAX_PLANS_PER_SAMPLE
+        );
+    }
+
+    #[test]
     fn a_failing_plan_stops_the_rounds() {
         let mut calls = 0;
         let result = interleaved_timings(
             &[1, 2],
             |_| 3,
+            Duration::ZERO,
             |&cell| {
                 calls += 1;
                 if cell == 2 && calls > 2 {
