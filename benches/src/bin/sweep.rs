@@ -1,13 +1,12 @@
 //! The step-count sweep behind `just bench`: plans the paper's Sec. 4 example (three RX-90L
 //! arms) for N in {40, 400, 1000, 10^4, 10^5} in each mode, times each plan with
 //! `std::time::Instant` (the median and the fastest of a few repetitions of at least 50 ms
-//! each, taken in rounds over the rows), prints a table (N, mode, time per plan, time per arm-step, max eps_p, Newton's
-//! iterations per instant), the same
-//! for the ring tasks of `coop generate ring` (M = 2 to 64 arms), the spread of the time per
-//! arm-step over N and over M, and a 2-thread batch against a serial one; writes them into
-//! `docs/performance.md` between the lines
-//! `<!-- sweep:begin -->` and `<!-- sweep:end -->` (appended with a heading if absent) and draws
-//! `docs/sweep-eps-p.svg` and `docs/sweep-time.svg` (log-log).
+//! each, taken in rounds over the rows), prints a table (N, mode, time per plan, time per
+//! arm-step, max eps_p, Newton's iterations per instant), the same for the ring tasks of
+//! `coop generate ring` (M = 2 to 64 arms), the spread of the time per arm-step over N and over
+//! M, and a 2-thread batch against a serial one; writes them into `docs/performance.md` between
+//! the lines `<!-- sweep:begin -->` and `<!-- sweep:end -->` (appended with a heading if absent)
+//! and draws `docs/sweep-eps-p.svg` and `docs/sweep-time.svg` (log-log).
 //!
 //! ```text
 //! cargo run --release -p coop-bench --bin sweep
@@ -113,8 +112,10 @@ const MAX_PLANS_PER_SAMPLE: u32 = 10_000;
 /// counts their mean. A plan of 0.3 ms timed alone catches the host in one state, busy or
 /// not, while one of 60 ms averages over both, so with one plan per repetition the short rows'
 /// medians swung more than the long rows' (the open loop's spread over N read 1.10 to 1.24 in
-/// the sweeps of 2026-12-15 before this); with equal windows every row sees the host alike.
-/// The fastest repetition is then the cost with the core to itself over a whole window.
+/// the sweeps of 2026-12-15 before this). With a window, every row's repetition averages over
+/// about as long a stretch of the host's load; a spell longer than the rounds still moves all
+/// the rows it falls on. The fastest repetition is the cost with the core to itself over a
+/// whole window.
 fn interleaved_timings<C>(
     cells: &[C],
     repetitions: impl Fn(&C) -> usize,
