@@ -179,12 +179,16 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(256))]
+        #![proptest_config(ProptestConfig {
+            cases: 256,
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
 
         /// `Q_full` is orthogonal, `J^T = Q R` with `R` upper triangular, and the rate is the
         /// least-norm solution plus the projection of `z` onto the null space: `J dq = xi`, and
         /// `dq` minus the least-norm solution is `z`'s null-space part. Against nalgebra's QR
-        /// and the pseudo-inverse, for 7 and 8 joints (the padding's rate is `z`'s).
+        /// of `J^T`, for 7 and 8 joints (the padding's rate is `z`'s).
         #[test]
         fn the_factors_and_the_rate_are_those_of_the_least_norm_solution(
             (joints, j) in (7..=ROWS).prop_flat_map(|n| (Just(n), jacobian(n))),
@@ -212,10 +216,15 @@ mod tests {
             let dq = SVector::<f64, ROWS>::from(qr.range_plus_null(&u, &z));
             let scale = 1.0 + xi.norm() / sigma_min;
             prop_assert!((j * dq - xi).norm() < 1e-12 * scale);
-            let pinv = j.pseudo_inverse(1e-300).unwrap();
-            let least_norm = pinv * xi;
+            // The least-norm solution and the null-space projector from nalgebra's QR of J^T
+            // (J^T = Q_r R_r, so J Q_r u = R_r^T u): not from its SVD (`pseudo_inverse`),
+            // whose backward error reaches 1e-11 |J| on about one random 6 x 8 matrix in
+            // 7,000 (a scratch count, 3 in 20,000; nalgebra issue #1172 is of this kind), so
+            // that this test failed in about one run of 256 cases in 25.
+            let q_r = reference.q();
+            let least_norm = q_r * reference.r().tr_solve_upper_triangular(&xi).unwrap();
             let z = SVector::<f64, ROWS>::from(z);
-            let null = z - pinv * (j * z);
+            let null = z - q_r * q_r.tr_mul(&z);
             prop_assert!((dq - least_norm - null).norm() < 1e-12 * (scale + z.norm()));
             for padding in joints..ROWS {
                 prop_assert!(dq[padding] == z[padding], "{dq:?}");
@@ -235,5 +244,85 @@ mod tests {
         assert_eq!(qr.tau[0], 0.0);
         assert_eq!(qr.r()[(0, 0)], -1.0);
         assert!((qr.r().tr_mul(qr.r()) - j * j.transpose()).norm() < 1e-14);
+    }
+
+    /// The case on which the proptest above failed in CI on 2026-12-15, while it still took
+    /// nalgebra's pseudo-inverse as the reference: `sigma_min` 0.37, yet that reference was
+    /// 1.3e-11 off (its SVD's backward error was 2.9e-11). Our rate meets `J dq = xi` to
+    /// rounding and agrees with the QR reference.
+    #[test]
+    fn the_ci_case_of_2026_12_15_is_the_least_norm_solution() {
+        let columns: [[f64; 6]; ROWS] = [
+            [
+                0.8209283434174771,
+                0.4229425130529584,
+                1.9599098239220905,
+                -0.3925642898191514,
+                1.1300706620473158,
+                1.6199363567540919,
+            ],
+            [
+                0.5851814335344784,
+                -0.8418181648806343,
+                -0.09084027758167745,
+                -0.47289454099196776,
+                1.9049997845242108,
+                0.8850420389111305,
+            ],
+            [
+                -0.09974537830172647,
+                1.0680042878952427,
+                -1.7489416693690472,
+                1.8461675145419019,
+                0.3035407692697687,
+                0.7784724699803823,
+            ],
+            [
+                0.8475266058148899,
+                -1.9620049825448895,
+                1.106288314914536,
+                0.09771481319923551,
+                -1.8412121179643441,
+                0.30788467258936786,
+            ],
+            [
+                0.45978502859995485,
+                -0.35682468507397064,
+                -0.9788741596814399,
+                -1.1831653122925048,
+                0.0,
+                -0.263096173398299,
+            ],
+            [
+                -1.0092214170320046,
+                -0.4875462622363265,
+                1.0501579459305057,
+                -1.1425428383126786,
+                0.7932486867205826,
+                -1.6193210621580538,
+            ],
+            [
+                0.016294191777483466,
+                -0.03398081887299719,
+                -1.0772200546634132,
+                -1.5107311299882737,
+                -1.719835602911966,
+                -0.23295601243722702,
+            ],
+            [0.0; 6],
+        ];
+        let j = Jacobian::from_fn(|i, c| columns[c][i]);
+        let xi = Vector6::new(0.7828864023105793, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let qr = HouseholderQr::new(&columns);
+        let u = qr.r().tr_solve_upper_triangular(&xi).unwrap();
+        let dq = SVector::<f64, ROWS>::from(qr.range_plus_null(&u, &[0.0; ROWS]));
+        assert!((j * dq - xi).norm() < 1e-14, "{}", (j * dq - xi).norm());
+        let reference = j.transpose().qr();
+        let least_norm = reference.q() * reference.r().tr_solve_upper_triangular(&xi).unwrap();
+        assert!(
+            (dq - least_norm).norm() < 1e-14,
+            "{}",
+            (dq - least_norm).norm()
+        );
     }
 }
