@@ -181,12 +181,16 @@ fn control_unit(seed: u64) -> f64 {
     x.iter().sum()
 }
 
-/// The batch's serial and parallel times, and those of its control.
+/// The batch's serial and parallel times, and those of its control. A "cold" parallel run
+/// follows a serial one, during which the pool's second thread slept; a "warm" one follows the
+/// cold one at once.
 struct BatchTimings {
     serial: Timing,
-    parallel: Timing,
+    parallel_cold: Timing,
+    parallel_warm: Timing,
     control_serial: Timing,
-    control_parallel: Timing,
+    control_parallel_cold: Timing,
+    control_parallel_warm: Timing,
 }
 
 /// Serial and parallel time of the batch (on the pool, the costliest plans first:
@@ -226,9 +230,12 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
     if control_serial() != control_parallel() {
         return Err("the parallel control differs from the serial one".into());
     }
-    // The four runs alternate, so that a change in what else the machine runs falls on all
-    // four medians alike.
-    let mut times: [Vec<Duration>; 4] = Default::default();
+    // The runs alternate, so that a change in what else the machine runs falls on all their
+    // medians alike. Each parallel run is timed twice in a row: the first starts after a
+    // serial run of about 20 ms, in which the second vCPU had nothing to do, and it often
+    // takes milliseconds more than the second: the time the host takes to run the woken vCPU
+    // again, not work of the plans (docs/performance.md, "Parallel batches").
+    let mut times: [Vec<Duration>; 6] = Default::default();
     let mut time = |k: usize, run: &mut dyn FnMut() -> Result<(), Box<dyn Error>>| {
         let start = Instant::now();
         let result = run();
@@ -239,48 +246,72 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
         time(0, &mut || {
             run_serial().map(|r| drop(std::hint::black_box(r)))
         })?;
-        time(1, &mut || {
-            run_parallel().map(|r| drop(std::hint::black_box(r)))
-        })?;
-        time(2, &mut || {
+        for k in [1, 2] {
+            time(k, &mut || {
+                run_parallel().map(|r| drop(std::hint::black_box(r)))
+            })?;
+        }
+        time(3, &mut || {
             std::hint::black_box(control_serial());
             Ok(())
         })?;
-        time(3, &mut || {
-            std::hint::black_box(control_parallel());
-            Ok(())
-        })?;
+        for k in [4, 5] {
+            time(k, &mut || {
+                std::hint::black_box(control_parallel());
+                Ok(())
+            })?;
+        }
     }
-    let [serial, parallel, control_serial, control_parallel] = times.map(Timing::of);
+    let [
+        serial,
+        parallel_cold,
+        parallel_warm,
+        control_serial,
+        control_parallel_cold,
+        control_parallel_warm,
+    ] = times.map(Timing::of);
     Ok(BatchTimings {
         serial,
-        parallel,
+        parallel_cold,
+        parallel_warm,
         control_serial,
-        control_parallel,
+        control_parallel_cold,
+        control_parallel_warm,
     })
 }
 
-/// The batch's line of the report: its speed-up and its control's.
+/// The batch's line of the report: its speed-ups, cold and warm, and its control's.
 fn batch_line(b: &BatchTimings) -> String {
     let ratio = |a: Duration, b: Duration| a.as_secs_f64() / b.as_secs_f64();
+    let speed_ups = |serial: &Timing, parallel: &Timing| {
+        format!(
+            "{:.2}x (fastest {:.2}x)",
+            ratio(serial.median, parallel.median),
+            ratio(serial.fastest, parallel.fastest)
+        )
+    };
     format!(
         "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
-         turn), serially {} and on {BATCH_THREADS} rayon threads {} (medians of \
-         {BATCH_REPETITIONS}; same summaries checked): speed-up {:.2}x; fastest repetitions {} \
-         and {}: {:.2}x. Control, alternating with the batch: {BATCH_PLANS} equal units of pure \
-         arithmetic (no memory) on the same pool, serially {} and on {BATCH_THREADS} threads {}: \
-         {:.2}x; fastest {:.2}x. The control's figure is what this machine's shared vCPUs gave \
-         any two-thread job during the measurement.",
+         turn), serially {} (fastest {}) and on {BATCH_THREADS} rayon threads {} (fastest {}) \
+         right after the serial run and {} (fastest {}) right after that (medians of \
+         {BATCH_REPETITIONS}; same summaries checked): speed-up {} cold and {} warm. Control, \
+         alternating with the batch: {BATCH_PLANS} equal units of pure arithmetic (no memory) on \
+         the same pool, serially {} and on {BATCH_THREADS} threads {} cold and {} warm: {} cold \
+         and {} warm. The control's figures are what this machine's shared vCPUs gave any \
+         two-thread job during the measurement.",
         format_duration(b.serial.median),
-        format_duration(b.parallel.median),
-        ratio(b.serial.median, b.parallel.median),
         format_duration(b.serial.fastest),
-        format_duration(b.parallel.fastest),
-        ratio(b.serial.fastest, b.parallel.fastest),
+        format_duration(b.parallel_cold.median),
+        format_duration(b.parallel_cold.fastest),
+        format_duration(b.parallel_warm.median),
+        format_duration(b.parallel_warm.fastest),
+        speed_ups(&b.serial, &b.parallel_cold),
+        speed_ups(&b.serial, &b.parallel_warm),
         format_duration(b.control_serial.median),
-        format_duration(b.control_parallel.median),
-        ratio(b.control_serial.median, b.control_parallel.median),
-        ratio(b.control_serial.fastest, b.control_parallel.fastest),
+        format_duration(b.control_parallel_cold.median),
+        format_duration(b.control_parallel_warm.median),
+        speed_ups(&b.control_serial, &b.control_parallel_cold),
+        speed_ups(&b.control_serial, &b.control_parallel_warm),
     )
 }
 
