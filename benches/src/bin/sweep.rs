@@ -182,7 +182,7 @@ fn control_unit(seed: u64) -> f64 {
 }
 
 /// The batch's serial and parallel times, and those of its control. A "cold" parallel run
-/// follows a serial one, during which the pool's second thread slept; a "warm" one follows the
+/// follows a serial one, during which the pool's second worker slept; a "warm" one follows the
 /// cold one at once.
 struct BatchTimings {
     serial: Timing,
@@ -206,9 +206,8 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
             .map(|&(n, mode)| paper::plan_once(task, n, mode))
             .collect::<Result<_, _>>()?)
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(BATCH_THREADS)
-        .build()?;
+    // Pinned, as `coop plan --threads` pins its pool (see `coop::batch::thread_pool`).
+    let pool = coop::batch::thread_pool(Some(BATCH_THREADS), true)?;
     let run_parallel = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
         Ok(pool.install(|| {
             coop::batch::map_costliest_first(
@@ -232,9 +231,9 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
     }
     // The runs alternate, so that a change in what else the machine runs falls on all their
     // medians alike. Each parallel run is timed twice in a row: the first starts after a
-    // serial run of about 20 ms, in which the second vCPU had nothing to do, and it often
-    // takes milliseconds more than the second: the time the host takes to run the woken vCPU
-    // again, not work of the plans (docs/performance.md, "Parallel batches").
+    // serial run of about 20 ms, in which the second worker slept. With an unpinned pool the
+    // first was often milliseconds slower, as Linux woke that worker on the busy CPU
+    // (docs/performance.md, "Parallel batches"); the pair shows whether any such cost is left.
     let mut times: [Vec<Duration>; 6] = Default::default();
     let mut time = |k: usize, run: &mut dyn FnMut() -> Result<(), Box<dyn Error>>| {
         let start = Instant::now();

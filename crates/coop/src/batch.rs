@@ -9,6 +9,13 @@
 //! scheduling, whose makespan is within 4/3 of the optimum; R. L. Graham, "Bounds on
 //! multiprocessing timing anomalies", SIAM J. Appl. Math. 17, 1969) keeps every thread busy
 //! until the last, short, runs.
+//!
+//! The pools of `coop plan --threads` and `coop layout` ([`thread_pool`]) pin each worker to a
+//! CPU of its own. Unpinned, Linux often woke the second worker on the first one's CPU and left
+//! it there for milliseconds while the other CPU idled: on a 2-vCPU machine, a batch of 16 plans
+//! of 21 ms took either 11 ms or 15 to 20 ms from one run to the next, and the CPU each plan ran
+//! on (`sched_getcpu`) showed both workers on one CPU in the slow runs (docs/performance.md,
+//! "Parallel batches").
 
 use coop_planner::Mode;
 use rayon::prelude::*;
@@ -34,6 +41,43 @@ where
         .collect();
     done.sort_unstable_by_key(|&(index, _)| index);
     done.into_iter().map(|(_, result)| result).collect()
+}
+
+/// A rayon pool of `threads` workers (`None`: rayon's default, `RAYON_NUM_THREADS` or one per
+/// logical CPU). With `pin`, and when this thread may run on at least as many CPUs as the pool
+/// has workers (its affinity mask: `taskset` and cgroups narrow it), worker `k` is pinned to
+/// the `k`-th of those CPUs, so that no two workers share one while another idles; a pool of
+/// one worker, or more workers than CPUs, is left to the scheduler. Pinning is best effort: a
+/// worker the system refuses to pin runs unpinned.
+///
+/// # Errors
+///
+/// rayon's, when it cannot start the threads.
+pub fn thread_pool(
+    threads: Option<usize>,
+    pin: bool,
+) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    let workers = threads.unwrap_or_else(default_thread_count);
+    let builder = rayon::ThreadPoolBuilder::new().num_threads(workers);
+    match core_affinity::get_core_ids() {
+        Some(cpus) if pin && workers >= 2 && workers <= cpus.len() => builder
+            .start_handler(move |k| {
+                // Best effort (see above): the pool works either way.
+                let _pinned = core_affinity::set_for_current(cpus[k]);
+            })
+            .build(),
+        _ => builder.build(),
+    }
+}
+
+/// rayon's default number of threads: `RAYON_NUM_THREADS` when it is a positive integer, else
+/// the number of logical CPUs this process may use.
+fn default_thread_count() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// A rough cost of one plan of `steps` steps in `mode`, in units of one open-loop step of the
@@ -100,6 +144,57 @@ mod tests {
             started.into_inner().expect("not poisoned"),
             ['e', 'b', 'd', 'c', 'a']
         );
+    }
+
+    /// The CPUs worker threads of `pool` may run on, one list per worker.
+    fn worker_cpus(pool: &rayon::ThreadPool) -> Vec<Vec<usize>> {
+        let n = pool.current_num_threads();
+        let cpus = Mutex::new(vec![Vec::new(); n]);
+        pool.broadcast(|ctx| {
+            let allowed: Vec<usize> = core_affinity::get_core_ids()
+                .unwrap_or_default()
+                .iter()
+                .map(|c| c.id)
+                .collect();
+            cpus.lock().expect("not poisoned")[ctx.index()] = allowed;
+        });
+        cpus.into_inner().expect("not poisoned")
+    }
+
+    #[test]
+    fn a_pinned_pool_gives_each_worker_its_own_cpu_when_there_are_enough() {
+        let mine: Vec<usize> = core_affinity::get_core_ids()
+            .expect("the affinity mask")
+            .iter()
+            .map(|c| c.id)
+            .collect();
+        // One worker, two, and (on a small machine) one more than there are CPUs.
+        let mut counts = vec![1, 2];
+        if mine.len() <= 16 {
+            counts.push(mine.len() + 1);
+        }
+        for workers in counts {
+            let pinned = worker_cpus(&thread_pool(Some(workers), true).expect("a pool"));
+            let free = worker_cpus(&thread_pool(Some(workers), false).expect("a pool"));
+            assert!(free.iter().all(|cpus| *cpus == mine), "{free:?}");
+            if workers >= 2 && workers <= mine.len() {
+                let expected: Vec<Vec<usize>> = mine[..workers].iter().map(|&c| vec![c]).collect();
+                assert_eq!(pinned, expected);
+            } else {
+                assert!(pinned.iter().all(|cpus| *cpus == mine), "{pinned:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn pinned_and_unpinned_pools_give_the_serial_results() {
+        let items: Vec<u64> = (0..40).map(|k| (k * 7919) % 101).collect();
+        let expected: Vec<u64> = items.iter().map(|x| x * x + 1).collect();
+        for pin in [true, false] {
+            let pool = thread_pool(Some(2), pin).expect("a pool");
+            let got = pool.install(|| map_costliest_first(&items, |&x| x as f64, |x| x * x + 1));
+            assert_eq!(got, expected, "pin {pin}");
+        }
     }
 
     #[test]

@@ -37,6 +37,11 @@ pub struct LayoutArgs {
     /// the same on any number.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
+    /// Leave the worker threads to the operating system's scheduler. By default each is pinned
+    /// to a CPU of its own when the process may use at least as many CPUs as there are threads
+    /// (unpinned, two workers can share one CPU for milliseconds while another idles).
+    #[arg(long)]
+    no_pin: bool,
     /// No progress bar (there is none anyway when standard error is not a terminal).
     #[arg(long)]
     quiet: bool,
@@ -91,14 +96,9 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
         bar
     };
     let search = || layout::search(&task, &axes, args.steps, &|| bar.inc(1));
-    let evaluations = match args.threads {
-        None => search(),
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::from(k))
-            .build()
-            .context("--threads: cannot start the thread pool")?
-            .install(search),
-    };
+    let evaluations = coop::batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+        .context("cannot start the thread pool")?
+        .install(search);
     bar.finish_and_clear();
     let own_values = current_values(&task, &axes);
     let own = layout::evaluate(

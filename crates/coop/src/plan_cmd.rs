@@ -76,6 +76,11 @@ pub struct PlanArgs {
     /// per core). Results are the same, bit for bit, and printed in the same order.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
+    /// Leave the worker threads to the operating system's scheduler. By default each is pinned
+    /// to a CPU of its own when the process may use at least as many CPUs as there are threads
+    /// (unpinned, two workers can share one CPU for milliseconds while another idles).
+    #[arg(long)]
+    no_pin: bool,
 }
 
 /// One degraded step of a run (`coop_planner::DegradedStep`).
@@ -238,14 +243,9 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     let instants: u64 = list.iter().map(|&(n, _)| n as u64 + 1).sum();
     let bar = progress_bar(instants, args.quiet);
     let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest, &bar);
-    let runs = match args.threads {
-        None => batch()?,
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::from(k))
-            .build()
-            .context("--threads: cannot start the thread pool")?
-            .install(batch)?,
-    };
+    let runs = batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+        .context("cannot start the thread pool")?
+        .install(batch)?;
     bar.finish_and_clear();
     if let Some(dir) = &args.report {
         // Every N of the runs, in every mode of the runs, drawn from the same task.

@@ -198,12 +198,13 @@ fn csv_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn parallel_batches_are_bit_identical_to_serial_ones_and_keep_the_order() {
-    let dirs: Vec<PathBuf> = (0..4).map(|i| scratch(&format!("batch-{i}"))).collect();
+    let dirs: Vec<PathBuf> = (0..5).map(|i| scratch(&format!("batch-{i}"))).collect();
     let runs = [
         batch(&dirs[0], &[], &[("RAYON_NUM_THREADS", Some("1"))]),
         batch(&dirs[1], &[], &[("RAYON_NUM_THREADS", None)]),
         batch(&dirs[2], &["--threads", "1"], &[]),
         batch(&dirs[3], &["--threads", "2"], &[]),
+        batch(&dirs[4], &["--threads", "2", "--no-pin"], &[]),
     ];
     // Mode-major, in the order given, duplicates kept.
     let order: Vec<(u64, String)> = runs[0]

@@ -35,7 +35,17 @@ fn the_paper_grid_finds_a_layout_at_least_as_well_conditioned_on_any_thread_coun
         "--threads",
         "2",
     ]));
+    let unpinned = stdout(&coop(&[
+        "layout",
+        "tasks/paper-rx90l.toml",
+        "--grid",
+        GRID,
+        "--threads",
+        "2",
+        "--no-pin",
+    ]));
     assert_eq!(one, two, "the ranking does not depend on the thread count");
+    assert_eq!(two, unpinned, "nor on the pinning of the threads");
     assert!(one.contains("81 layouts on the grid"), "{one}");
     // The grid holds the hand-picked layout (h = 3.6, b = 0.2), so the best is at least as good.
     let (best, own) = best_and_own(&one);
