@@ -1,7 +1,7 @@
 //! Does one step's per-arm work pay to spread over threads? Criterion benches of one instant of
 //! an open-loop plan for m RX-90L arms (each arm: the conditioning check, eq. (18)'s twist, the
-//! solve, the update, FK and Jacobian, as in `arm_step`), run serially and on a 2-thread rayon
-//! pool (`par_iter_mut` over the arms, at most two chunks), for m in {4, 16, 64, 256}:
+//! solve, the update, FK and Jacobian, as in `arm_step`), run serially and on a pinned 2-thread
+//! rayon pool (`par_iter_mut` over the arms, at most two chunks), for m in {4, 16, 64, 256}:
 //!
 //! ```text
 //! cargo bench -p coop-bench --bench arm_split
@@ -35,10 +35,9 @@ fn arm_split(c: &mut Criterion) {
     let (qs, _) = paths::well_conditioned_paths(&model, CONFIGURATIONS, SEED, SIGMA_MIN);
     let eq18 = adjoint(&paths::tool_from_grasp());
     let xi = paths::segment();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(THREADS)
-        .build()
-        .expect("a thread pool");
+    // Pinned, as the batch pools are (`coop::batch::thread_pool`): unpinned, Linux can keep both
+    // workers on one CPU for milliseconds.
+    let pool = coop::batch::thread_pool(Some(THREADS), true).expect("a thread pool");
     let mut group = c.benchmark_group("arm-split");
     for m in ARM_COUNTS {
         let configurations: Vec<Vec<f64>> = qs.iter().cycle().take(m).cloned().collect();
