@@ -261,21 +261,16 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
             })?;
         }
     }
-    let [
-        serial,
-        parallel_cold,
-        parallel_warm,
-        control_serial,
-        control_parallel_cold,
-        control_parallel_warm,
-    ] = times.map(Timing::of);
+    // The fields in the order of the indices above.
+    let mut timings = times.into_iter().map(Timing::of);
+    let mut next = || timings.next().unwrap_or_default();
     Ok(BatchTimings {
-        serial,
-        parallel_cold,
-        parallel_warm,
-        control_serial,
-        control_parallel_cold,
-        control_parallel_warm,
+        serial: next(),
+        parallel_cold: next(),
+        parallel_warm: next(),
+        control_serial: next(),
+        control_parallel_cold: next(),
+        control_parallel_warm: next(),
     })
 }
 

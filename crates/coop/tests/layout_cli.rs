@@ -19,31 +19,14 @@ fn best_and_own(out: &str) -> (f64, f64) {
 
 #[test]
 fn the_paper_grid_finds_a_layout_at_least_as_well_conditioned_on_any_thread_count() {
-    let one = stdout(&coop(&[
-        "layout",
-        "tasks/paper-rx90l.toml",
-        "--grid",
-        GRID,
-        "--threads",
-        "1",
-    ]));
-    let two = stdout(&coop(&[
-        "layout",
-        "tasks/paper-rx90l.toml",
-        "--grid",
-        GRID,
-        "--threads",
-        "2",
-    ]));
-    let unpinned = stdout(&coop(&[
-        "layout",
-        "tasks/paper-rx90l.toml",
-        "--grid",
-        GRID,
-        "--threads",
-        "2",
-        "--no-pin",
-    ]));
+    let layout = |threads: &[&str]| {
+        let mut args = vec!["layout", "tasks/paper-rx90l.toml", "--grid", GRID];
+        args.extend_from_slice(threads);
+        stdout(&coop(&args))
+    };
+    let one = layout(&["--threads", "1"]);
+    let two = layout(&["--threads", "2"]);
+    let unpinned = layout(&["--threads", "2", "--no-pin"]);
     assert_eq!(one, two, "the ranking does not depend on the thread count");
     assert_eq!(two, unpinned, "nor on the pinning of the threads");
     assert!(one.contains("81 layouts on the grid"), "{one}");
