@@ -48,7 +48,7 @@ where
 /// has workers (its affinity mask: `taskset` and cgroups narrow it), worker `k` is pinned to
 /// the `k`-th of those CPUs, so that no two workers share one while another idles; a pool of
 /// one worker, or more workers than CPUs, is left to the scheduler. Pinning is best effort: a
-/// worker the system refuses to pin runs unpinned.
+/// worker the system refuses to pin runs unpinned (on macOS the pin is only a hint).
 ///
 /// # Errors
 ///
@@ -57,27 +57,21 @@ pub fn thread_pool(
     threads: Option<usize>,
     pin: bool,
 ) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
-    let workers = threads.unwrap_or_else(default_thread_count);
-    let builder = rayon::ThreadPoolBuilder::new().num_threads(workers);
+    let builder = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0));
     match core_affinity::get_core_ids() {
-        Some(cpus) if pin && workers >= 2 && workers <= cpus.len() => builder
+        Some(cpus) if pin => builder
             .start_handler(move |k| {
-                // Best effort (see above): the pool works either way.
-                let _pinned = core_affinity::set_for_current(cpus[k]);
+                // The handler runs on the new worker, so this is the pool's size (rayon's
+                // default when `threads` is `None`).
+                let workers = rayon::current_num_threads();
+                if workers >= 2 && workers <= cpus.len() {
+                    // Best effort (see above): the pool works either way.
+                    let _pinned = core_affinity::set_for_current(cpus[k]);
+                }
             })
             .build(),
         _ => builder.build(),
     }
-}
-
-/// rayon's default number of threads: `RAYON_NUM_THREADS` when it is a positive integer, else
-/// the number of logical CPUs this process may use.
-fn default_thread_count() -> usize {
-    std::env::var("RAYON_NUM_THREADS")
-        .ok()
-        .and_then(|v| v.trim().parse::<usize>().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// A rough cost of one plan of `steps` steps in `mode`, in units of one open-loop step of the
@@ -168,19 +162,22 @@ mod tests {
             .iter()
             .map(|c| c.id)
             .collect();
-        // One worker, two, and (on a small machine) one more than there are CPUs.
-        let mut counts = vec![1, 2];
+        // rayon's default count, one worker, two, and (on a small machine) one more than there
+        // are CPUs.
+        let mut counts = vec![None, Some(1), Some(2)];
         if mine.len() <= 16 {
-            counts.push(mine.len() + 1);
+            counts.push(Some(mine.len() + 1));
         }
-        for workers in counts {
-            let pinned = worker_cpus(&thread_pool(Some(workers), true).expect("a pool"));
-            let free = worker_cpus(&thread_pool(Some(workers), false).expect("a pool"));
+        for threads in counts {
+            let pinned = worker_cpus(&thread_pool(threads, true).expect("a pool"));
+            let free = worker_cpus(&thread_pool(threads, false).expect("a pool"));
+            let workers = pinned.len();
             assert!(free.iter().all(|cpus| *cpus == mine), "{free:?}");
-            if workers >= 2 && workers <= mine.len() {
+            // Elsewhere a pin need not show in the affinity mask (macOS takes it as a hint).
+            if cfg!(target_os = "linux") && workers >= 2 && workers <= mine.len() {
                 let expected: Vec<Vec<usize>> = mine[..workers].iter().map(|&c| vec![c]).collect();
                 assert_eq!(pinned, expected);
-            } else {
+            } else if workers < 2 || workers > mine.len() {
                 assert!(pinned.iter().all(|cpus| *cpus == mine), "{pinned:?}");
             }
         }
