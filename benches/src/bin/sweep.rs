@@ -188,6 +188,8 @@ struct BatchTimings {
     serial: Timing,
     parallel_cold: Timing,
     parallel_warm: Timing,
+    /// On an unpinned pool (`--no-pin`), right after a serial run.
+    parallel_unpinned: Timing,
     control_serial: Timing,
     control_parallel_cold: Timing,
     control_parallel_warm: Timing,
@@ -208,7 +210,8 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
     };
     // Pinned, as `coop plan --threads` pins its pool (see `coop::batch::thread_pool`).
     let pool = coop::batch::thread_pool(Some(BATCH_THREADS), true)?;
-    let run_parallel = || -> Result<Vec<RunSummary>, Box<dyn Error>> {
+    let unpinned = coop::batch::thread_pool(Some(BATCH_THREADS), false)?;
+    let run_parallel_on = |pool: &rayon::ThreadPool| -> Result<Vec<RunSummary>, Box<dyn Error>> {
         Ok(pool.install(|| {
             coop::batch::map_costliest_first(
                 &plans,
@@ -219,8 +222,10 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
             .collect::<Result<_, _>>()
         })?)
     };
-    if run_serial()? != run_parallel()? {
-        return Err("the parallel batch differs from the serial one".into());
+    let run_parallel = || run_parallel_on(&pool);
+    let serial = run_serial()?;
+    if serial != run_parallel()? || serial != run_parallel_on(&unpinned)? {
+        return Err("a parallel batch differs from the serial one".into());
     }
     let units: Vec<u64> = (0..BATCH_PLANS as u64).collect();
     let control_serial = || units.iter().map(|&u| control_unit(u)).collect::<Vec<_>>();
@@ -233,8 +238,9 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
     // medians alike. Each parallel run is timed twice in a row: the first starts after a
     // serial run of about 20 ms, in which the second worker slept. With an unpinned pool the
     // first was often milliseconds slower, as Linux woke that worker on the busy CPU
-    // (docs/performance.md, "Parallel batches"); the pair shows whether any such cost is left.
-    let mut times: [Vec<Duration>; 6] = Default::default();
+    // (docs/performance.md, "Parallel batches"); the pair shows whether any such cost is left,
+    // and an unpinned run after a serial one of its own shows what the pinning changes.
+    let mut times: [Vec<Duration>; 7] = Default::default();
     let mut time = |k: usize, run: &mut dyn FnMut() -> Result<(), Box<dyn Error>>| {
         let start = Instant::now();
         let result = run();
@@ -242,19 +248,18 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
         result
     };
     for _ in 0..BATCH_REPETITIONS {
-        time(0, &mut || {
-            run_serial().map(|r| drop(std::hint::black_box(r)))
-        })?;
-        for k in [1, 2] {
-            time(k, &mut || {
-                run_parallel().map(|r| drop(std::hint::black_box(r)))
+        for k in [0, 3, 0, 1, 2] {
+            time(k, &mut || match k {
+                0 => run_serial().map(|r| drop(std::hint::black_box(r))),
+                3 => run_parallel_on(&unpinned).map(|r| drop(std::hint::black_box(r))),
+                _ => run_parallel().map(|r| drop(std::hint::black_box(r))),
             })?;
         }
-        time(3, &mut || {
+        time(4, &mut || {
             std::hint::black_box(control_serial());
             Ok(())
         })?;
-        for k in [4, 5] {
+        for k in [5, 6] {
             time(k, &mut || {
                 std::hint::black_box(control_parallel());
                 Ok(())
@@ -268,6 +273,7 @@ fn batch(task: &Task) -> Result<BatchTimings, Box<dyn Error>> {
         serial: next(),
         parallel_cold: next(),
         parallel_warm: next(),
+        parallel_unpinned: next(),
         control_serial: next(),
         control_parallel_cold: next(),
         control_parallel_warm: next(),
@@ -288,7 +294,8 @@ fn batch_line(b: &BatchTimings) -> String {
         "Batch: {BATCH_PLANS} independent plans (the paper example, N = 1000, every mode in \
          turn), serially {} (fastest {}) and on {BATCH_THREADS} rayon threads {} (fastest {}) \
          right after the serial run and {} (fastest {}) right after that (medians of \
-         {BATCH_REPETITIONS}; same summaries checked): speed-up {} cold and {} warm. Control, \
+         {BATCH_REPETITIONS}, {} serial; same summaries checked): speed-up {} cold and {} warm. \
+         Unpinned (`--no-pin`), right after a serial run: {} (fastest {}), speed-up {}. Control, \
          alternating with the batch: {BATCH_PLANS} equal units of pure arithmetic (no memory) on \
          the same pool, serially {} and on {BATCH_THREADS} threads {} cold and {} warm: {} cold \
          and {} warm. The control's figures are what this machine's shared vCPUs gave any \
@@ -299,8 +306,12 @@ fn batch_line(b: &BatchTimings) -> String {
         format_duration(b.parallel_cold.fastest),
         format_duration(b.parallel_warm.median),
         format_duration(b.parallel_warm.fastest),
+        2 * BATCH_REPETITIONS,
         speed_ups(&b.serial, &b.parallel_cold),
         speed_ups(&b.serial, &b.parallel_warm),
+        format_duration(b.parallel_unpinned.median),
+        format_duration(b.parallel_unpinned.fastest),
+        speed_ups(&b.serial, &b.parallel_unpinned),
         format_duration(b.control_serial.median),
         format_duration(b.control_parallel_cold.median),
         format_duration(b.control_parallel_warm.median),
