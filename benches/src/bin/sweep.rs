@@ -4,7 +4,8 @@
 //! each, taken in rounds over the rows), prints a table (N, mode, time per plan, time per
 //! arm-step, max eps_p, Newton's iterations per instant), the same for the ring tasks of
 //! `coop generate ring` (M = 2 to 64 arms), the spread of the time per arm-step over N and over
-//! M, and a 2-thread batch against a serial one; writes them into `docs/performance.md` between
+//! M, the open loop's fixed part against the conditioning tolerance, and a 2-thread batch
+//! against a serial one; writes them into `docs/performance.md` between
 //! the lines `<!-- sweep:begin -->` and `<!-- sweep:end -->` (appended with a heading if absent)
 //! and draws `docs/sweep-eps-p.svg` and `docs/sweep-time.svg` (log-log).
 //!
@@ -49,6 +50,13 @@ const RING_MODES: [Mode; 2] = ring::MODES;
 const RING_REPETITIONS: usize = 5;
 /// The smallest N of the spread of time per arm-step over N.
 const SPREAD_FROM: usize = 400;
+
+/// The open loop's spread over N against `sigma_tolerance` (see [`tolerance_table`]): the
+/// default, a looser one, and one so loose that a plan needs almost no certificate.
+const TOLERANCES: [f64; 3] = [0.02, 0.05, 0.9];
+/// The step counts of that table: the ends of the spread over N.
+const TOLERANCE_STEPS: [usize; 2] = [SPREAD_FROM, paper::SWEEP_LARGEST];
+const TOLERANCE_REPETITIONS: usize = 5;
 
 /// Plans in the parallel-batch measurement, the threads it uses, and its repetitions.
 const BATCH_PLANS: usize = 16;
@@ -480,6 +488,8 @@ fn main() -> Result<(), Box<dyn Error>> {
             format_duration(row.time.median)
         );
     }
+    let tolerance_table = tolerance_table(&task)?;
+    println!("{tolerance_table}");
     let batch_line = batch_line(&batch(&task)?);
     println!("{batch_line}");
     let ring_table = ring_table(&ring_rows);
@@ -489,7 +499,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("{spread}");
 
     let docs = docs_dir();
-    let section = section(&table, arms, &ring_table, &spread, &batch_line);
+    let section = section(
+        &table,
+        arms,
+        &ring_table,
+        &spread,
+        &tolerance_table,
+        &batch_line,
+    );
     update_performance_md(&docs.join("performance.md"), &section)?;
     draw(
         &docs.join("sweep-eps-p.svg"),
@@ -632,12 +649,105 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
     )
 }
 
+/// The open loop at the ends of the spread over N (N = 400 and 10^5) with each of
+/// [`TOLERANCES`] as `sigma_tolerance`, in rounds and windows as the main table: the time per
+/// arm-step, the plan's certificates (`RunSummary::conditioning`, from an untimed plan), and the
+/// spread. A certificate proves each arm's `sigma_min` again when Weyl's bound from the last one
+/// has drifted more than the tolerance from the upper bound; their number follows the path, not
+/// N, so they are a fixed part of a plan, the largest after Step 0 (docs/performance.md, "Where
+/// a plan's time goes"). The table measures what the default tolerance costs the spread.
+fn tolerance_table(task: &Task) -> Result<String, Box<dyn Error>> {
+    let arms = task.system.len();
+    let cells: Vec<(f64, usize)> = TOLERANCES
+        .iter()
+        .flat_map(|&tolerance| TOLERANCE_STEPS.map(|steps| (tolerance, steps)))
+        .collect();
+    let settings = |&(tolerance, steps): &(f64, usize)| {
+        let mut settings = task.settings(steps, Mode::OpenLoop);
+        settings.sigma_tolerance = tolerance;
+        settings
+    };
+    let mut certificates = Vec::with_capacity(cells.len());
+    for cell in &cells {
+        let summary = plan(
+            &task.system,
+            &task.motion,
+            &task.initial,
+            &settings(cell),
+            &mut (),
+        )?;
+        certificates.push(summary.conditioning.certificates);
+    }
+    let times = interleaved_timings(
+        &cells,
+        |_| TOLERANCE_REPETITIONS,
+        SAMPLE_WINDOW,
+        |cell| {
+            std::hint::black_box(plan(
+                &task.system,
+                &task.motion,
+                &task.initial,
+                &settings(cell),
+                &mut (),
+            )?);
+            Ok(())
+        },
+    )?;
+    let per_arm_step =
+        |time: Duration, steps: usize| time.as_secs_f64() * 1e9 / (steps * arms) as f64;
+    let mut out = format!(
+        "The open loop's fixed part against the conditioning tolerance (`[planner]\n\
+         sigma_tolerance`, default 0.02), N = {} and {}, {TOLERANCE_REPETITIONS} repetitions in\n\
+         rounds and windows as above:\n\
+         \n\
+         | sigma_tolerance | N | time per arm-step (ns) | fastest (ns) | certificates |\n\
+         |---:|---:|---:|---:|---:|\n",
+        TOLERANCE_STEPS[0], TOLERANCE_STEPS[1]
+    );
+    for ((&(tolerance, steps), time), count) in cells.iter().zip(&times).zip(&certificates) {
+        let _ = writeln!(
+            out,
+            "| {tolerance} | {steps} | {:.0} | {:.0} | {count} |",
+            per_arm_step(time.median, steps),
+            per_arm_step(time.fastest, steps)
+        );
+    }
+    let spreads: Vec<String> = cells
+        .chunks(TOLERANCE_STEPS.len())
+        .zip(times.chunks(TOLERANCE_STEPS.len()))
+        .map(|(rows, times)| {
+            let over = |pick: fn(&Timing) -> Duration| {
+                spread(
+                    rows.iter()
+                        .zip(times)
+                        .map(|(&(_, steps), t)| per_arm_step(pick(t), steps)),
+                )
+            };
+            format!(
+                "{} {:.2} ({:.2})",
+                rows[0].0,
+                over(|t| t.median),
+                over(|t| t.fastest)
+            )
+        })
+        .collect();
+    let _ = write!(
+        out,
+        "\nSpread over N (N = {} against {}) per tolerance, medians (fastest): {}.\n",
+        TOLERANCE_STEPS[0],
+        TOLERANCE_STEPS[1],
+        spreads.join(", ")
+    );
+    Ok(out)
+}
+
 /// What goes between the markers.
 fn section(
     table: &str,
     arms: usize,
     ring_table: &str,
     spread_line: &str,
+    tolerance_table: &str,
     batch_line: &str,
 ) -> String {
     format!(
@@ -680,6 +790,7 @@ fn section(
          {ring_table}\n\
          {spread_line}\n\
          \n\
+         {tolerance_table}\n\
          {batch_line}\n",
         utc_date(SystemTime::now()),
         cpu_model(),
