@@ -51,9 +51,10 @@ const RING_REPETITIONS: usize = 5;
 /// The smallest N of the spread of time per arm-step over N.
 const SPREAD_FROM: usize = 400;
 
-/// The open loop's spread over N against `sigma_tolerance` (see [`tolerance_table`]): the
-/// default, a looser one, and one so loose that a plan needs almost no certificate.
-const TOLERANCES: [f64; 3] = [0.02, 0.05, 0.9];
+/// The open loop's spread over N against `sigma_tolerance` (see [`tolerance_table`]): besides
+/// the task's own (the default), a looser one, and one so loose that a plan needs almost no
+/// certificate.
+const LOOSER_TOLERANCES: [f64; 2] = [0.05, 0.9];
 /// The step counts of that table: the ends of the spread over N.
 const TOLERANCE_STEPS: [usize; 2] = [SPREAD_FROM, paper::SWEEP_LARGEST];
 const TOLERANCE_REPETITIONS: usize = 5;
@@ -95,8 +96,13 @@ struct RingRow {
 impl RingRow {
     /// Time per arm-step (ns) of `time`: the plan's over N steps of M arms.
     fn arm_step_ns(&self, time: Duration) -> f64 {
-        time.as_secs_f64() * 1e9 / (RING_STEPS * self.arms) as f64
+        ns_per_arm_step(time, RING_STEPS, self.arms)
     }
+}
+
+/// Time per arm-step (ns) of a plan of `steps` steps of `arms` arms that took `time`.
+fn ns_per_arm_step(time: Duration, steps: usize, arms: usize) -> f64 {
+    time.as_secs_f64() * 1e9 / (steps * arms) as f64
 }
 
 /// How long one timed repetition of a cell lasts at least: a cell whose plan is shorter runs it
@@ -365,7 +371,7 @@ struct Row {
 impl Row {
     /// Time per arm-step (ns) of `time`: the plan's over N steps of `arms` arms.
     fn arm_step_ns(&self, time: Duration, arms: usize) -> f64 {
-        time.as_secs_f64() * 1e9 / (self.steps * arms) as f64
+        ns_per_arm_step(time, self.steps, arms)
     }
 }
 
@@ -649,18 +655,22 @@ fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
     )
 }
 
-/// The open loop at the ends of the spread over N (N = 400 and 10^5) with each of
-/// [`TOLERANCES`] as `sigma_tolerance`, in rounds and windows as the main table: the time per
-/// arm-step, the plan's certificates (`RunSummary::conditioning`, from an untimed plan), and the
-/// spread. A certificate proves each arm's `sigma_min` again when Weyl's bound from the last one
-/// has drifted more than the tolerance from the upper bound; their number follows the path, not
-/// N, so they are a fixed part of a plan, the largest after Step 0 (docs/performance.md, "Where
-/// a plan's time goes"). The table measures what the default tolerance costs the spread.
+/// The open loop at the ends of the spread over N (N = 400 and 10^5) with the task's
+/// `sigma_tolerance` and each of [`LOOSER_TOLERANCES`], in rounds and windows as the main
+/// table: the time per arm-step, the plan's certificates (`RunSummary::conditioning`, from an
+/// untimed plan), and the spread. A certificate proves each arm's `sigma_min` again when
+/// Weyl's bound from the last one has drifted more than the tolerance from the upper bound;
+/// their number follows the path, not N, so they are a fixed part of a plan, the largest after
+/// Step 0 (docs/performance.md, "Where a plan's time goes"). The table measures what the
+/// default tolerance costs the spread.
 fn tolerance_table(task: &Task) -> Result<String, Box<dyn Error>> {
     let arms = task.system.len();
-    let cells: Vec<(f64, usize)> = TOLERANCES
-        .iter()
-        .flat_map(|&tolerance| TOLERANCE_STEPS.map(|steps| (tolerance, steps)))
+    let own = task
+        .settings(TOLERANCE_STEPS[0], Mode::OpenLoop)
+        .sigma_tolerance;
+    let cells: Vec<(f64, usize)> = std::iter::once(own)
+        .chain(LOOSER_TOLERANCES)
+        .flat_map(|tolerance| TOLERANCE_STEPS.map(|steps| (tolerance, steps)))
         .collect();
     let settings = |&(tolerance, steps): &(f64, usize)| {
         let mut settings = task.settings(steps, Mode::OpenLoop);
@@ -693,12 +703,11 @@ fn tolerance_table(task: &Task) -> Result<String, Box<dyn Error>> {
             Ok(())
         },
     )?;
-    let per_arm_step =
-        |time: Duration, steps: usize| time.as_secs_f64() * 1e9 / (steps * arms) as f64;
+    let per_arm_step = |time: Duration, steps: usize| ns_per_arm_step(time, steps, arms);
     let mut out = format!(
         "The open loop's fixed part against the conditioning tolerance (`[planner]\n\
-         sigma_tolerance`, default 0.02), N = {} and {}, {TOLERANCE_REPETITIONS} repetitions in\n\
-         rounds and windows as above:\n\
+         sigma_tolerance`, the task's {own} first), N = {} and {}, {TOLERANCE_REPETITIONS}\n\
+         repetitions in rounds and windows as above:\n\
          \n\
          | sigma_tolerance | N | time per arm-step (ns) | fastest (ns) | certificates |\n\
          |---:|---:|---:|---:|---:|\n",
