@@ -1,6 +1,8 @@
 #![doc = include_str!("../../../README.md")]
 #![deny(missing_docs)]
 
+use std::path::Path;
+
 pub use coop_kinematics as kinematics;
 pub use coop_se3 as se3;
 
@@ -9,6 +11,22 @@ pub use coop_metrics as metrics;
 pub use coop_planner as planner;
 
 pub mod batch;
+pub mod files;
 pub mod generate;
 pub mod layout;
+pub mod report_data;
+pub mod run;
 pub mod task;
+
+pub use run::TaskRun;
+pub use task::{Task, TaskError};
+
+/// Reads, checks and resolves the task file at `path` (robot paths relative to its directory);
+/// the same as [`task::load_task`], for any path-like argument.
+///
+/// # Errors
+///
+/// A [`TaskError`] naming the file and the field at fault.
+pub fn load_task(path: impl AsRef<Path>) -> Result<Task, TaskError> {
+    task::load_task(path.as_ref())
+}

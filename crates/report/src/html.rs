@@ -1,11 +1,11 @@
-//! `report.html`: one self-contained page per report (issue "Pictures", point 1): the task
+//! `report.html`: one self-contained page per report: the task
 //! summary, the result table, the SVG figures, and a 3D animation of the plan drawn by three.js.
 //!
 //! Self-contained means the page opens offline from a `file://` URL: the figures are `data:`
-//! images, three.js (vendored in `crates/coop/assets/three/`, see its SOURCE.md) is embedded as
+//! images, three.js (vendored in `crates/report/assets/three/`, see its SOURCE.md) is embedded as
 //! `data:` modules behind an import map, the plan's poses are a JSON block, and a
 //! Content-Security-Policy forbids every fetch, so a page that reached for the network would fail
-//! loudly in the browser test (`crates/coop/tests/browser/`) rather than work by luck.
+//! loudly in the browser test (`crates/cli/tests/browser/`) rather than work by luck.
 //!
 //! All kinematics happens here, in Rust: each frame carries the world positions of every joint
 //! origin and the tool poses, computed by the same forward kinematics as the plan. The page's
@@ -14,14 +14,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Context as _;
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
+use coop::report_data::{Series, arm_geometry, grasp_from_object, workspaces};
 use coop::se3::Isometry3;
 use coop::task::Task;
 use serde::Serialize;
 
-use crate::report_cmd::{REPORT_HTML, Series, arm_geometry, grasp_from_object, workspaces};
+use crate::{REPORT_HTML, ReportError};
 
 const THREE_CORE: &str = include_str!("../assets/three/three.core.min.js");
 const THREE_MODULE: &str = include_str!("../assets/three/three.module.min.js");
@@ -86,7 +86,7 @@ fn pose7(pose: &Isometry3<f64>) -> [f64; 7] {
 }
 
 /// The animation of the last run (the one `joints-arm<i>.svg` and Fig. 6 show).
-fn scene<'a>(task: &'a Task, run: &'a Series) -> anyhow::Result<Scene<'a>> {
+fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, ReportError> {
     let mut ws = workspaces(task);
     let object = grasp_from_object(task, run);
     let mut frames = Vec::with_capacity(run.frames.len());
@@ -152,13 +152,14 @@ fn data_url(mime: &str, bytes: &[u8]) -> String {
 }
 
 /// The import map that lets the page's module say `import ... from 'three'` with no network.
-fn import_map() -> anyhow::Result<String> {
+fn import_map() -> Result<String, ReportError> {
     // The one change to the vendored files (assets/three/SOURCE.md); checked so that a
     // three.js update that moves the import is caught here, not in a blank page.
-    anyhow::ensure!(
-        THREE_MODULE.contains(CORE_IMPORT),
-        "the vendored three.module.min.js no longer imports {CORE_IMPORT}"
-    );
+    if !THREE_MODULE.contains(CORE_IMPORT) {
+        return Err(ReportError::Assets(
+            "the vendored three.module.min.js no longer imports its core as the import map expects",
+        ));
+    }
     // It imports from its core and re-exports it: both name the same file.
     let module = THREE_MODULE.replace(CORE_IMPORT, &format!("\"{CORE_SPECIFIER}\""));
     let js = |text: &str| data_url("text/javascript", text.as_bytes());
@@ -174,7 +175,7 @@ fn import_map() -> anyhow::Result<String> {
 
 /// JSON inside a `<script>` element: `<` escaped so no `</script>` or `<!--` can end or
 /// change the element (JSON allows `\u003c` wherever `<` may stand, which is inside strings).
-fn script_json<T: Serialize>(value: &T) -> anyhow::Result<String> {
+fn script_json<T: Serialize>(value: &T) -> Result<String, ReportError> {
     Ok(serde_json::to_string(value)?.replace('<', "\\u003c"))
 }
 
@@ -262,16 +263,23 @@ fn results_table(task: &Task, runs: &[Series]) -> String {
 }
 
 /// Writes [`REPORT_HTML`] into `dir` from the runs and the SVG figures `svgs` already in `dir`.
-pub fn write(task: &Task, runs: &[Series], dir: &Path, svgs: &[&String]) -> anyhow::Result<()> {
+pub fn write(
+    task: &Task,
+    runs: &[Series],
+    dir: &Path,
+    svgs: &[&String],
+) -> Result<(), ReportError> {
     let Some(last) = runs.last() else {
-        anyhow::bail!("nothing to report: no steps or no modes");
+        return Err(ReportError::NoRuns);
     };
     let scene = scene(task, last)?;
     let mut figures = String::new();
     for name in svgs {
         let file = dir.join(name);
-        let bytes =
-            std::fs::read(&file).with_context(|| format!("{}: cannot read", file.display()))?;
+        let bytes = std::fs::read(&file).map_err(|source| ReportError::Read {
+            path: file.clone(),
+            source,
+        })?;
         let _ = write!(
             figures,
             "<figure><img alt=\"{0}\" src=\"{1}\"><figcaption>{0}</figcaption></figure>",
@@ -279,10 +287,11 @@ pub fn write(task: &Task, runs: &[Series], dir: &Path, svgs: &[&String]) -> anyh
             data_url("image/svg+xml", &bytes)
         );
     }
-    anyhow::ensure!(
-        !VIEWER.contains("</script"),
-        "viewer.js must not contain a closing script tag"
-    );
+    if VIEWER.contains("</script") {
+        return Err(ReportError::Assets(
+            "viewer.js must not contain a closing script tag",
+        ));
+    }
     let title = escape(&task.name);
     let description = if task.description.is_empty() {
         String::new()
@@ -336,7 +345,11 @@ master grasp.</p>
         three = THREE_VERSION,
         data = script_json(&scene)?,
     );
-    crate::plan_cmd::write_atomically(dir, REPORT_HTML, html.as_bytes())
+    Ok(coop::files::write_atomically(
+        dir,
+        REPORT_HTML,
+        html.as_bytes(),
+    )?)
 }
 
 #[cfg(test)]

@@ -192,5 +192,5 @@ renderer.setAnimationLoop((now) => {
   renderer.render(scene, camera);
 });
 status.textContent = '';
-// For the browser test (crates/coop/tests/browser): the scene is built and drawing.
+// For the browser test (crates/cli/tests/browser): the scene is built and drawing.
 window.coopViewer = { ready: true, frames: frames.length };

@@ -1,44 +1,16 @@
-//! `coop report`: plots of a task's plans as SVG files (issue "Pictures", first part): the
-//! paper's Fig. 6 (the arms and the object at 13 instants) and Fig. 7 (eps_p against time, one
-//! curve per run), the relative-orientation error, each arm's joint angles with their limits,
-//! and each arm's smallest singular value; and `report.html`, which holds them all with the
-//! result tables and a 3D animation of the plan (crates/coop/src/report_html.rs).
+//! The SVG figures of a report: Fig. 7 (eps_p), eps_o, sigma_min, Fig. 6 (snapshots) and each
+//! arm's joints against their limits, and [`write_report`], which writes them with the page.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::{Context as _, bail};
-use clap::Args;
-use coop::kinematics::ArmWorkspace;
-use coop::planner::{Joints, Mode, RunSummary, StepView};
-use coop::se3::{Isometry3, Vector3};
-use coop::task::{Task, load_task};
+use coop::planner::Mode;
+use coop::report_data::{FLOOR, Series, arm_geometry, grasp_from_object, record, workspaces};
+use coop::se3::Vector3;
+use coop::task::Task;
 use nalgebra::Point3;
 use plotters::prelude::*;
 
-use crate::plan_cmd::plan_checked;
-
-/// Arguments of `coop report`.
-#[derive(Args, Debug)]
-pub struct ReportArgs {
-    /// Task file (TOML; format in docs/task-format.md).
-    task: PathBuf,
-    /// Write the figures and report.html here (created if missing).
-    #[arg(long, value_name = "DIR")]
-    out: PathBuf,
-    /// Numbers of steps N, comma-separated (default: the task's `steps`).
-    #[arg(long, value_delimiter = ',', value_name = "N,..")]
-    steps: Option<Vec<usize>>,
-    /// Modes, comma-separated (default: the task's `mode`).
-    #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
-    mode: Option<Vec<Mode>>,
-    /// Also write each figure as a PNG beside its SVG (same pixels on every machine: one
-    /// embedded font).
-    #[arg(long)]
-    png: bool,
-    /// Replace figures that are already in DIR.
-    #[arg(long)]
-    force: bool,
-}
+use crate::ReportError;
 
 /// The figures `coop report` writes, besides one `joints-arm<i>.svg` per arm.
 pub const FIGURES: [&str; 4] = [
@@ -52,129 +24,6 @@ pub const FIGURES: [&str; 4] = [
 pub const REPORT_HTML: &str = "report.html";
 
 /// The most instants in report.html's animation: longer runs are sampled evenly (each frame is
-/// the plan's state at that instant, not an interpolation).
-pub const ANIMATION_FRAMES: usize = 301;
-
-/// Snapshots in `fig6-snapshots.svg`: t = 0, t_f / 12, ..., t_f, as the paper's Fig. 6.
-pub const SNAPSHOTS: usize = 13;
-
-/// The most points drawn per curve: longer runs are thinned to it, keeping each bin's largest
-/// error so that no peak is lost.
-const POINTS_PER_CURVE: usize = 2000;
-
-/// Smallest error drawn on the log axes (exact zeros would have no place on them).
-const FLOOR: f64 = 1e-16;
-
-/// One instant of the animation.
-pub(crate) struct Frame {
-    pub t: f64,
-    pub eps_p_mm: f64,
-    pub eps_o_deg: f64,
-    pub q: Vec<Joints>,
-    pub desired_world_from_master_grasp: Isometry3<f64>,
-    /// Reached by a step damped and slowed near a singularity.
-    pub degraded: bool,
-}
-
-/// What one run left for the figures.
-pub(crate) struct Series {
-    pub label: String,
-    pub mode: Mode,
-    pub n: usize,
-    t: Vec<f64>,
-    eps_p_mm: Vec<f64>,
-    eps_o_deg: Vec<f64>,
-    q: Vec<Vec<Joints>>,
-    sigma: Vec<Vec<f64>>,
-    /// At each snapshot instant: its time, each arm's configuration, the desired master grasp.
-    snapshots: Vec<(f64, Vec<Joints>, Isometry3<f64>)>,
-    /// At most [`ANIMATION_FRAMES`] instants, evenly spread from t = 0 to t_f.
-    pub frames: Vec<Frame>,
-    /// The planner's summary (set once the run is over).
-    pub summary: Option<RunSummary>,
-    /// The first joint limit crossed, as `coop check` words it.
-    pub violation: Option<String>,
-}
-
-fn record(task: &Task, n: usize, mode: Mode) -> anyhow::Result<Series> {
-    let m = task.system.len();
-    // A plan slowed near a singularity (`singularity = "damped"`) takes more than N steps:
-    // learn how many first (a plan takes milliseconds), so that the curves, the snapshots and
-    // the animation cover all of it. A failure shows in the run below.
-    let total = match task.settings.damping {
-        Some(_) => plan_checked(task, &task.settings(n, mode), ())
-            .0
-            .map_or(n, |s| s.steps_taken),
-        None => n,
-    };
-    let stride = total.div_ceil(POINTS_PER_CURVE).max(1);
-    let mut series = Series {
-        label: format!("{mode}, N = {n}"),
-        mode,
-        n,
-        t: Vec::new(),
-        eps_p_mm: Vec::new(),
-        eps_o_deg: Vec::new(),
-        q: vec![Vec::new(); m],
-        sigma: vec![Vec::new(); m],
-        snapshots: Vec::new(),
-        frames: Vec::new(),
-        summary: None,
-        violation: None,
-    };
-    let snapshot_steps: Vec<usize> = (0..SNAPSHOTS)
-        .map(|i| (i * total + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
-        .collect();
-    let frames = ANIMATION_FRAMES.min(total + 1);
-    let frame_steps: Vec<usize> = (0..frames)
-        .map(|i| (i * total + (frames - 1) / 2) / (frames - 1).max(1))
-        .collect();
-    let mut next_frame = 0;
-    // Each bin of `stride` instants keeps its largest errors and its last state.
-    let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
-    let visitor = |step: &StepView<'_>| {
-        if snapshot_steps.contains(&step.step)
-            && series.snapshots.last().is_none_or(|s| s.0 < step.t)
-        {
-            series.snapshots.push((
-                step.t,
-                step.q.to_vec(),
-                *step.desired_world_from_master_grasp,
-            ));
-        }
-        if frame_steps.get(next_frame) == Some(&step.step) {
-            next_frame += 1;
-            series.frames.push(Frame {
-                t: step.t,
-                eps_p_mm: step.metrics.eps_p * 1e3,
-                eps_o_deg: step.metrics.eps_o.to_degrees(),
-                q: step.q.to_vec(),
-                desired_world_from_master_grasp: *step.desired_world_from_master_grasp,
-                degraded: step.degraded,
-            });
-        }
-        bin_p = bin_p.max(step.metrics.eps_p * 1e3);
-        bin_o = bin_o.max(step.metrics.eps_o.to_degrees());
-        if step.step.is_multiple_of(stride) || step.step == total {
-            series.t.push(step.t);
-            series.eps_p_mm.push(bin_p.max(FLOOR));
-            series.eps_o_deg.push(bin_o.max(FLOOR));
-            for i in 0..m {
-                series.q[i].push(step.q[i].clone());
-                series.sigma[i].push(step.sigma_min[i]);
-            }
-            bin_p = 0.0;
-            bin_o = 0.0;
-        }
-    };
-    let (result, _, limits) = plan_checked(task, &task.settings(n, mode), visitor);
-    series.summary =
-        Some(result.map_err(|e| anyhow::anyhow!("task {}, {mode}, N = {n}: {e}", task.name))?);
-    series.violation = limits
-        .first_violation()
-        .map(|v| crate::plan_cmd::describe_violation(task, v));
-    Ok(series)
-}
 
 const COLOURS: [RGBColor; 8] = [
     RGBColor(200, 30, 30),
@@ -198,7 +47,7 @@ fn figure(
     log_y: bool,
     curves: &[Curve<'_>],
     lines: &[(String, f64, usize)],
-) -> anyhow::Result<()> {
+) -> Result<(), ReportError> {
     let t_max = curves
         .iter()
         .flat_map(|(_, p)| p.iter().map(|&(t, _)| t))
@@ -294,65 +143,17 @@ fn figure(
         root.present()?;
         Ok(())
     };
-    draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
-}
-
-/// One FK workspace per arm.
-pub(crate) fn workspaces(task: &Task) -> Vec<ArmWorkspace> {
-    task.system
-        .arms()
-        .iter()
-        .map(|a| ArmWorkspace::new(&a.model))
-        .collect()
-}
-
-/// The task's object box in the master grasp frame, with its size: the object rides on the
-/// desired master grasp (eq. 9-12 move the grasp frame; the object is rigid with it), so its
-/// pose at any instant is that grasp times this offset, fixed at t = 0.
-pub(crate) fn grasp_from_object(
-    task: &Task,
-    series: &Series,
-) -> Option<(Isometry3<f64>, [f64; 3])> {
-    let start = series
-        .frames
-        .first()
-        .map(|f| f.desired_world_from_master_grasp)
-        .unwrap_or_else(Isometry3::identity);
-    task.object
-        .as_ref()
-        .and_then(|o| o.world_from_object.zip(o.size))
-        .map(|(world_from_object, size)| (start.inverse() * world_from_object, size))
-}
-
-/// One arm as drawn: its base, every joint origin and its tool point in the world, and its
-/// world-frame tool pose.
-pub(crate) type ArmGeometry = (Vec<Vector3<f64>>, Isometry3<f64>);
-
-/// Each arm's [`ArmGeometry`] at `q`.
-pub(crate) fn arm_geometry(
-    task: &Task,
-    workspaces: &mut [ArmWorkspace],
-    q: &[Joints],
-) -> anyhow::Result<Vec<ArmGeometry>> {
-    let mut arms = Vec::with_capacity(q.len());
-    for ((arm, ws), q) in task.system.arms().iter().zip(workspaces).zip(q) {
-        let world_from_tool = arm.world_from_base * arm.model.forward_kinematics(ws, q)?;
-        let mut points = vec![arm.world_from_base.translation.vector];
-        points.extend(
-            ws.joint_origins()
-                .map(|p| (arm.world_from_base * Point3::from(p)).coords),
-        );
-        points.push(world_from_tool.translation.vector);
-        arms.push((points, world_from_tool));
-    }
-    Ok(arms)
+    draw().map_err(|e| ReportError::Draw {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
 }
 
 /// The paper's Fig. 6: the arms (links as thick lines from joint origin to joint origin, the
 /// base and the tool marked) and the object (the box of the task's `[object] size`, or the
 /// polygon of the grasp points without one) at each snapshot instant, overlaid in one oblique
 /// view, the early instants light and the late ones dark, each labelled with its time.
-fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result<()> {
+fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> Result<(), ReportError> {
     let mut workspaces = workspaces(task);
     let object = grasp_from_object(task, series);
     let mut shots = Vec::new();
@@ -467,22 +268,10 @@ fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> anyhow::Result
         root.present()?;
         Ok(())
     };
-    draw().map_err(|e| anyhow::anyhow!("{}: cannot draw the figure: {e}", path.display()))
-}
-
-/// Runs `coop report`.
-pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
-    let task = load_task(&args.task)?;
-    let steps = args.steps.clone().unwrap_or_else(|| task.steps.clone());
-    if let Some(&bad) = steps
-        .iter()
-        .find(|&&n| !(1..=coop::planner::MAX_STEPS).contains(&n))
-    {
-        bail!("--steps: {}", coop::task::steps_message(bad as i128));
-    }
-    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
-    let text = write_report(&task, &steps, &modes, &args.out, args.png, args.force)?;
-    crate::plan_cmd::print(&text)
+    draw().map_err(|e| ReportError::Draw {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
 }
 
 /// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
@@ -495,7 +284,7 @@ pub fn write_report(
     dir: &Path,
     png: bool,
     force: bool,
-) -> anyhow::Result<String> {
+) -> Result<String, ReportError> {
     let m = task.system.len();
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
     names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
@@ -506,22 +295,25 @@ pub fn write_report(
     names.push(REPORT_HTML.to_owned());
     let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
     if !force && !existing.is_empty() {
-        bail!(
-            "{}: figures are already there ({}); pass --force to replace them",
-            dir.display(),
-            existing
-                .iter()
-                .map(|s| s.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        return Err(ReportError::Exists {
+            dir: dir.to_owned(),
+            names: existing.into_iter().cloned().collect(),
+        });
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::CreateDir {
+        dir: dir.to_owned(),
+        source,
+    })?;
     let mut runs = Vec::new();
     for &mode in modes {
         for &n in steps {
-            runs.push(record(task, n, mode)?);
+            let series = record(task, n, mode).map_err(|source| ReportError::Plan {
+                task: task.name.clone(),
+                mode,
+                steps: n,
+                source,
+            })?;
+            runs.push(series);
         }
     }
     let curves = |values: fn(&Series) -> &Vec<f64>| -> Vec<Curve<'_>> {
@@ -551,7 +343,7 @@ pub fn write_report(
     )?;
     // The joints and sigma_min of the last run (the last mode, the largest N given last).
     let Some(last) = runs.last() else {
-        bail!("nothing to plot: no steps or no modes");
+        return Err(ReportError::NoRuns);
     };
     let sigma_curves: Vec<Curve<'_>> = task
         .arms
@@ -617,11 +409,11 @@ pub fn write_report(
         )?;
     }
     let svgs: Vec<&String> = names.iter().filter(|n| n.ends_with(".svg")).collect();
-    crate::report_html::write(task, &runs, dir, &svgs)?;
+    crate::html::write(task, &runs, dir, &svgs)?;
     if png {
         for svg in &svgs {
             let file = dir.join(svg);
-            crate::report_png::rasterise(&file, &file.with_extension("png"))?;
+            crate::png::rasterise(&file, &file.with_extension("png"))?;
         }
     }
     Ok(format!(

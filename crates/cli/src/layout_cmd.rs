@@ -167,7 +167,7 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
         )?;
         text += &format!("wrote the best layout to {}\n", file.display());
     }
-    crate::plan_cmd::print(&text)?;
+    crate::stdout::print(&text)?;
     if args.write.is_some() && ranking.is_empty() {
         bail!("--write: no feasible layout on this grid, nothing written");
     }

@@ -1,8 +1,8 @@
 //! Human tables and JSON for the `coop` command.
 
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
-use coop_kinematics::{ArmModel, ArmWorkspace, JointKind, JointLimits, ModelSource};
-use coop_se3::Isometry3;
+use coop::kinematics::{ArmModel, ArmWorkspace, JointKind, JointLimits, ModelSource};
+use coop::se3::Isometry3;
 use serde::Serialize;
 
 /// Converts user joint values to the model's units: degrees to radians for revolute joints when

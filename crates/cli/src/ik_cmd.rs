@@ -2,9 +2,9 @@
 
 use anyhow::{Context, bail};
 use clap::Args;
-use coop_kinematics::ArmWorkspace;
-use coop_kinematics::ik::{Branch, BranchSolution, IkError, IkSettings, SphericalWristIk};
-use coop_se3::{Isometry3, Translation3, UnitQuaternion};
+use coop::kinematics::ArmWorkspace;
+use coop::kinematics::ik::{Branch, BranchSolution, IkError, IkSettings, SphericalWristIk};
+use coop::se3::{Isometry3, Translation3, UnitQuaternion};
 use serde::Serialize;
 
 use crate::RobotArgs;

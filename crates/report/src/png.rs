@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
-use anyhow::Context as _;
+use crate::ReportError;
 use resvg::{tiny_skia, usvg};
 
 const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -28,28 +28,38 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
 
 /// Renders the SVG file `svg` to `png` (same size in pixels) and returns the PNG's bytes
 /// written.
-pub fn rasterise(svg: &Path, png: &Path) -> anyhow::Result<usize> {
-    let text =
-        std::fs::read_to_string(svg).with_context(|| format!("{}: cannot read", svg.display()))?;
+///
+/// # Errors
+///
+/// [`ReportError::Read`], [`ReportError::Png`] or [`ReportError::File`].
+pub fn rasterise(svg: &Path, png: &Path) -> Result<usize, ReportError> {
+    let text = std::fs::read_to_string(svg).map_err(|source| ReportError::Read {
+        path: svg.to_owned(),
+        source,
+    })?;
+    let failed = |path: &Path, what| ReportError::Png {
+        path: path.to_owned(),
+        what,
+    };
     let options = usvg::Options {
         font_family: FAMILY.to_owned(),
         fontdb: fonts(),
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_str(&text, &options)
-        .with_context(|| format!("{}: not an SVG resvg can read", svg.display()))?;
+        .map_err(|_| failed(svg, "not an SVG resvg can read"))?;
     let size = tree.size().to_int_size();
     let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
-        .with_context(|| format!("{}: empty figure", svg.display()))?;
+        .ok_or_else(|| failed(svg, "empty figure"))?;
     resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
     let bytes = pixmap
         .encode_png()
-        .with_context(|| format!("{}: cannot encode the PNG", png.display()))?;
+        .map_err(|_| failed(png, "cannot encode the PNG"))?;
     let dir = png.parent().unwrap_or(Path::new("."));
     let name = png
         .file_name()
         .and_then(|n| n.to_str())
-        .with_context(|| format!("{}: not a file name", png.display()))?;
-    crate::plan_cmd::write_atomically(dir, name, &bytes)?;
+        .ok_or_else(|| failed(png, "not a file name"))?;
+    coop::files::write_atomically(dir, name, &bytes)?;
     Ok(bytes.len())
 }

@@ -101,7 +101,7 @@ pub fn repo_task(name: &str) -> coop::task::Task {
     coop::task::load_task(&Path::new(REPO).join("tasks").join(format!("{name}.toml"))).unwrap()
 }
 
-/// Plans `task` with `settings` into a collector and a limit check, as `coop plan` checks it.
+/// Plans `task` with `settings` into a collector, with the limit check of `coop plan`.
 pub fn plan_and_check(
     task: &coop::task::Task,
     settings: &coop::planner::PlannerSettings,
@@ -110,17 +110,7 @@ pub fn plan_and_check(
     coop::planner::PlanCollector,
     coop::planner::LimitCheck,
 ) {
-    let mut visitors = (
-        coop::planner::PlanCollector::default(),
-        coop::planner::LimitCheck::new(&task.system),
-    );
-    let summary = coop::planner::plan(
-        &task.system,
-        &task.motion,
-        &task.initial,
-        settings,
-        &mut visitors,
-    )
-    .unwrap();
-    (summary, visitors.0, visitors.1)
+    let mut collector = coop::planner::PlanCollector::default();
+    let run = task.plan_with(settings, &mut collector).unwrap();
+    (run.summary, collector, run.limits)
 }

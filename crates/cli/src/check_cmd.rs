@@ -7,10 +7,10 @@ use std::path::PathBuf;
 use anyhow::bail;
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
-use coop::planner::{Mode, TimeScaling};
+use coop::planner::{LimitCheck, Mode, TimeScaling};
 use coop::task::load_task;
 
-use crate::plan_cmd::{describe_violation, plan_checked};
+use crate::stdout::print;
 
 /// Arguments of `coop check`.
 #[derive(Args, Debug)]
@@ -55,7 +55,9 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         let mut settings = task.settings(n, mode);
         // The check reports a position limit crossed with its instant instead of stopping.
         settings.check_joint_limits = false;
-        let (result, (), check) = plan_checked(&task, &settings, ());
+        // A check of its own, so that a failed plan still shows the instants it reached.
+        let mut check = LimitCheck::new(&task.system);
+        let result = task.plan_with(&settings, &mut check);
         // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
         // the grasp is out of reach) is reported with the limit crossed first: the table shows
         // the plan up to the failure.
@@ -109,7 +111,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         text += &format!("{table}\n");
         match check.first_violation() {
             Some(v) => {
-                let words = describe_violation(&task, v);
+                let words = task.describe_violation(v);
                 text += &format!("first limit crossed: {words}\n");
                 if let Some(failure) = &failure {
                     text += &format!("after which the plan stopped: {failure}\n");
@@ -120,7 +122,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
             None => text += "every joint within its limits\n\n",
         }
     }
-    crate::plan_cmd::print(&text)?;
+    print(&text)?;
     if !violations.is_empty() {
         bail!(
             "task {}: limits crossed ({})",

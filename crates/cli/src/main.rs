@@ -7,16 +7,18 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
-use coop_kinematics::{ArmModel, ChainSelection, load_robot};
+use coop::kinematics::{ArmModel, ChainSelection, load_robot};
 
 mod check_cmd;
 mod ik_cmd;
 mod layout_cmd;
 mod output;
 mod plan_cmd;
+mod plan_files;
+mod plan_table;
 mod report_cmd;
-mod report_html;
-mod report_png;
+mod run_json;
+mod stdout;
 
 /// Cooperative multi-arm motion planning (coop).
 ///
@@ -153,7 +155,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         } => {
             let model = robot.load()?;
             let q = output::joint_values_from_user(&model, &q, deg);
-            let mut ws = coop_kinematics::ArmWorkspace::new(&model);
+            let mut ws = coop::kinematics::ArmWorkspace::new(&model);
             let pose = model.forward_kinematics(&mut ws, &q)?;
             if json {
                 println!(

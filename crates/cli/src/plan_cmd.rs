@@ -1,0 +1,422 @@
+//! `coop plan`: run a task file for several numbers of steps and modes, print a table (or JSON),
+//! and optionally write trajectories, error series and the resolved task to a directory.
+//!
+//! With no arguments at all, `coop` runs the paper's example embedded in the binary
+//! ([`run_paper_example`]).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use coop::batch;
+use coop::files::remove_stale_temporaries;
+use coop::planner::{Mode, RunSummary, StepView, StepVisitor, TimeScaling};
+use coop::task::{Task, load_task};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::plan_files::{CsvWriter, write_task_json};
+use crate::plan_table::{run_error, runs_table, title};
+use crate::run_json::{DegradedJson, RunJson, RunsJson};
+use crate::stdout::print;
+
+/// Arguments of `coop plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Task file (TOML; format in docs/task-format.md).
+    task: PathBuf,
+    /// Numbers of steps N to run, comma-separated (default: the task's `steps`).
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    steps: Option<Vec<usize>>,
+    /// Modes to run: open-loop, open-loop-rk2, open-loop-rk4, closed-loop, newton,
+    /// comma-separated (default: the task's `mode`).
+    #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
+    mode: Option<Vec<Mode>>,
+    /// Time profile tau(t): linear (the paper's), cubic, quintic or trapezoidal (default: the
+    /// task's `profile`, or linear).
+    #[arg(long, value_name = "PROFILE")]
+    profile: Option<TimeScaling>,
+    /// Plan each run at the smallest t_f that keeps every joint of every arm within its speed
+    /// and acceleration limits (from the robot files) under the profile; the table gives t_f.
+    #[arg(long)]
+    fastest: bool,
+    /// Instead of --steps: for each mode, find the smallest N whose largest eps_p is at most
+    /// this (m), report it, and run that N.
+    #[arg(long, value_name = "METRES", conflicts_with = "steps")]
+    target_eps_p: Option<f64>,
+    /// Make another arm the master: its name, or its position in [[arms]] from 0; `auto` picks
+    /// the one with the smallest open-loop drift and says by how much they differ.
+    #[arg(long, value_name = "NAME|INDEX")]
+    master: Option<String>,
+    /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and task.json here
+    /// (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON: {"runs": [{"steps", "mode", "eps_p_max_m", ...}]}.
+    #[arg(long)]
+    json: bool,
+    /// After the plans, write the figures and report.html of `coop report` into this directory.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
+    /// With --report: each figure also as a PNG (as `coop report --png`).
+    #[arg(long)]
+    png: bool,
+    /// No progress bar (there is one on a terminal for batches of a million instants or more).
+    #[arg(long)]
+    quiet: bool,
+    /// With --out or --report: replace files that are already there (without it, coop refuses
+    /// to overwrite them).
+    #[arg(long)]
+    force: bool,
+    /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
+    /// per core). Results are the same, bit for bit, and printed in the same order.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// Leave the worker threads to the operating system's scheduler. By default each is pinned
+    /// to a CPU of its own when the process may use at least as many CPUs as there are threads
+    /// (unpinned, two workers can share one CPU for milliseconds while another idles).
+    #[arg(long)]
+    no_pin: bool,
+}
+
+/// Runs `coop plan`.
+pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
+    if args.force && args.out.is_none() && args.report.is_none() {
+        bail!("--force: it applies to the files of --out or --report; give one of them");
+    }
+    if args.png && args.report.is_none() {
+        bail!("--png: it applies to the figures of --report; give --report DIR");
+    }
+    let mut task = load_task(&args.task)?;
+    if let Some(profile) = args.profile {
+        task.settings.time_scaling = profile;
+    }
+    if args.master.as_deref() == Some("auto") {
+        task = auto_master(task)?;
+    } else if let Some(master) = &args.master {
+        let Some(index) = task.arm_index(master) else {
+            let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
+            bail!(
+                "--master {master}: no arm has this name or index (the arms are {}, indices 0 to {})",
+                names.join(", "),
+                names.len() - 1
+            );
+        };
+        task = task.with_master(index)?;
+    }
+    let steps = match &args.steps {
+        Some(steps) => {
+            if let Some(&bad) = steps
+                .iter()
+                .find(|&&n| !(1..=coop::planner::MAX_STEPS).contains(&n))
+            {
+                bail!("--steps: {}", coop::task::steps_message(bad as i128));
+            }
+            steps.clone()
+        }
+        None => task.steps.clone(),
+    };
+    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    // (N, mode) of every run: the task's or --steps' N for each mode, or the N found for the
+    // --target-eps-p of each mode.
+    let list: Vec<(usize, Mode)> = match args.target_eps_p {
+        None => modes
+            .iter()
+            .flat_map(|&mode| steps.iter().map(move |&n| (n, mode)))
+            .collect(),
+        Some(target) => {
+            if !(target.is_finite() && target > 0.0) {
+                bail!("--target-eps-p: give a positive number of metres, got {target}");
+            }
+            let mut list = Vec::with_capacity(modes.len());
+            for &mode in &modes {
+                let (n, summary) = coop::planner::smallest_steps_for_eps_p(
+                    &task.system,
+                    &task.motion,
+                    &task.initial,
+                    &task.settings(1, mode),
+                    target,
+                )
+                .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
+                eprintln!(
+                    "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
+                     ({:.3e} m)",
+                    summary.metrics.eps_p.max
+                );
+                list.push((n, mode));
+            }
+            list
+        }
+    };
+    if let Some(dir) = &args.out {
+        // Refuse before anything runs, so an earlier run's results are never half replaced.
+        let mut names = vec!["task.json".to_owned()];
+        for (n, mode) in &list {
+            names.push(format!("trajectory-{mode}-N{n}.csv"));
+            names.push(format!("errors-{mode}-N{n}.csv"));
+        }
+        let existing: Vec<&str> = names
+            .iter()
+            .filter(|name| dir.join(name).exists())
+            .map(String::as_str)
+            .collect();
+        if !args.force && !existing.is_empty() {
+            bail!(
+                "--out {}: {} already there ({}); pass --force to replace the results",
+                dir.display(),
+                if existing.len() == 1 {
+                    "a result file is"
+                } else {
+                    "result files are"
+                },
+                existing.join(", ")
+            );
+        }
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
+        remove_stale_temporaries(dir);
+        // The N of the runs: with --target-eps-p, the ones found.
+        let mut used: Vec<usize> = match args.target_eps_p {
+            Some(_) => list.iter().map(|&(n, _)| n).collect(),
+            None => steps.clone(),
+        };
+        if args.target_eps_p.is_some() {
+            used.sort_unstable();
+            used.dedup();
+        }
+        write_task_json(dir, &task, &used, &modes)?;
+    }
+    let instants: u64 = list.iter().map(|&(n, _)| n as u64 + 1).sum();
+    let bar = progress_bar(instants, args.quiet);
+    let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest, &bar);
+    let runs = batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+        .context("cannot start the thread pool")?
+        .install(batch)?;
+    bar.finish_and_clear();
+    if let Some(dir) = &args.report {
+        // Every N of the runs, in every mode of the runs, drawn from the same task.
+        let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
+        report_steps.sort_unstable();
+        report_steps.dedup();
+        let line =
+            crate::report_cmd::report(&task, &report_steps, &modes, dir, args.png, args.force)?;
+        eprint!("{line}");
+    }
+    if args.json {
+        print(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&RunsJson { runs })?
+        ))
+    } else {
+        print(&format!("{}\n{}", title(&task), runs_table(&task, &runs)))
+    }
+}
+
+/// `--master auto`: the master with the smallest open-loop eps_p at the task's largest N, with a
+/// report of every candidate on standard error. In coop each arm's open-loop differential is the
+/// exact twist of its own desired segment (eq. 18 on `log(G_k^-1 G_k+1)`), so the master only
+/// names the frame the motion is written in and the candidates differ at rounding level; the
+/// report says so when it is the case.
+fn auto_master(task: Task) -> anyhow::Result<Task> {
+    let n = task.steps.iter().copied().max().unwrap_or(400);
+    let mut drifts = Vec::with_capacity(task.arms.len());
+    for index in 0..task.arms.len() {
+        let candidate = task.with_master(index)?;
+        let summary = candidate
+            .plan(n, Mode::OpenLoop)
+            .map_err(|e| run_error(&candidate, Mode::OpenLoop, n, &e))?
+            .summary;
+        drifts.push((summary.metrics.eps_p.max, index, candidate));
+    }
+    let best = drifts
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.0.total_cmp(&b.1.0).then(a.0.cmp(&b.0)))
+        .map(|(k, _)| k)
+        .unwrap_or(0);
+    let (lowest, highest) = drifts.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+        (lo.min(d.0), hi.max(d.0))
+    });
+    let mut report = format!("--master auto: open-loop max eps_p at N = {n} with each master:");
+    for (drift, index, _) in &drifts {
+        report += &format!(" {} {:.6e} m;", task.arms[*index].name, drift);
+    }
+    let spread = (highest - lowest) / lowest.max(f64::MIN_POSITIVE);
+    // Differences at rounding level choose nothing: the task's own master stays.
+    let best = if spread < 1e-6 {
+        task.system.master()
+    } else {
+        best
+    };
+    let name = &task.arms[drifts[best].1].name;
+    report += &if spread < 1e-6 {
+        format!(
+            " the same to {spread:.1e} (relative): each arm's differential is the exact twist of \
+             its own segment, so the master only names the frame; keeping {name}"
+        )
+    } else {
+        format!(
+            " {name} drifts least ({:.1} % below the largest)",
+            spread * 100.0
+        )
+    };
+    eprintln!("{report}");
+    Ok(drifts.swap_remove(best).2)
+}
+
+/// `coop` with no arguments: the paper's Sec. 4 example (embedded, robots included) for its N
+/// in open-loop and newton modes, one table per mode.
+pub fn run_paper_example() -> anyhow::Result<()> {
+    let task = Task::paper_example()?;
+    let mut text = format!("{}\n", title(&task));
+    let modes = [Mode::OpenLoop, Mode::Newton];
+    let list: Vec<(usize, Mode)> = modes
+        .iter()
+        .flat_map(|&mode| task.steps.iter().map(move |&n| (n, mode)))
+        .collect();
+    let runs = run_batch(&task, &list, None, false, &ProgressBar::hidden())?;
+    for runs in runs.chunks(task.steps.len().max(1)) {
+        text += &format!("\n{}", runs_table(&task, runs));
+    }
+    print(&text)
+}
+
+/// Runs every (N, mode) of `list` in parallel on the current rayon pool, the costliest first
+/// (`coop::batch`); the results come back in the order of `list`. Each run is independent and
+/// deterministic, so the figures (all but the wall time) and the CSV files are bit-identical to a
+/// serial batch. On failure, the error of the first failing run in `list` order, as a serial
+/// batch would report it.
+fn run_batch(
+    task: &Task,
+    list: &[(usize, Mode)],
+    out: Option<&Path>,
+    fastest: bool,
+    bar: &ProgressBar,
+) -> anyhow::Result<Vec<RunJson>> {
+    batch::map_costliest_first(
+        list,
+        |&(n, mode)| batch::plan_cost(n, mode),
+        |&(n, mode)| run_one(task, n, mode, out, fastest, bar),
+    )
+    .into_iter()
+    .collect()
+}
+
+/// Counts instants into a progress bar, a batch at a time (the bar is shared by the threads).
+struct Progress<'a> {
+    bar: &'a ProgressBar,
+    pending: u64,
+}
+
+impl StepVisitor for Progress<'_> {
+    fn visit(&mut self, _: &StepView<'_>) {
+        self.pending += 1;
+        if self.pending == 4096 {
+            self.bar.inc(self.pending);
+            self.pending = 0;
+        }
+    }
+}
+
+impl Drop for Progress<'_> {
+    fn drop(&mut self) {
+        self.bar.inc(self.pending);
+    }
+}
+
+/// A progress bar over `instants` on standard error, for long batches on a terminal; hidden
+/// with `quiet`, when standard error is not a terminal, or for batches under a million instants.
+fn progress_bar(instants: u64, quiet: bool) -> ProgressBar {
+    use std::io::IsTerminal as _;
+    if quiet || instants < 1_000_000 || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(instants), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {human_pos}/{human_len} instants, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn run_one(
+    task: &Task,
+    n: usize,
+    mode: Mode,
+    out: Option<&Path>,
+    fastest: bool,
+    bar: &ProgressBar,
+) -> anyhow::Result<RunJson> {
+    let mut progress = Progress { bar, pending: 0 };
+    let mut settings = task.settings(n, mode);
+    let start = Instant::now();
+    if fastest {
+        // The joint path does not depend on t_f: one plan at the task's t_f gives the speeds
+        // and accelerations, which scale as 1/t_f and 1/t_f^2 (coop_planner::LimitCheck).
+        let run = task
+            .plan(n, mode)
+            .map_err(|e| run_error(task, mode, n, &e))?;
+        settings.duration = run
+            .limits
+            .fastest_duration(settings.duration)
+            .with_context(|| {
+                format!(
+                    "--fastest: no joint of any arm of task {} has a speed or acceleration limit \
+                     in its robot file",
+                    task.name
+                )
+            })?;
+    }
+    let result = match out {
+        Some(dir) => {
+            let mut visitor = (CsvWriter::create(dir, task, n, mode)?, progress);
+            let result = task.plan_with(&settings, &mut visitor);
+            if result.is_ok() {
+                visitor.0.commit()?;
+            } else {
+                visitor.0.discard();
+            }
+            result
+        }
+        None => task.plan_with(&settings, &mut progress),
+    };
+    let elapsed = start.elapsed().as_secs_f64();
+    let run = result.map_err(|e| run_error(task, mode, n, &e))?;
+    let check = &run.limits;
+    let peak_speed_ratio = run.peak_speed_ratio();
+    let summary: RunSummary = run.summary;
+    let m = &summary.metrics;
+    Ok(RunJson {
+        steps: n,
+        mode: mode.to_string(),
+        eps_p_max_m: m.eps_p.max,
+        eps_p_final_m: m.eps_p.last,
+        eps_o_max_rad: m.eps_o.max,
+        master_position_error_max_m: m.master_position_error.max,
+        master_orientation_error_max_rad: m.master_orientation_error.max,
+        sigma_min: summary.sigma_min,
+        duration_s: summary.duration,
+        steps_taken: summary.steps_taken,
+        eps_p_max_regular_m: summary.eps_p_max_regular,
+        eps_p_max_degraded_m: summary.degraded.iter().map(|d| d.eps_p).reduce(f64::max),
+        degraded_steps: summary
+            .degraded
+            .iter()
+            .map(|d| DegradedJson {
+                step: d.step,
+                t: d.t,
+                arm: task.arms[d.arm].name.clone(),
+                sigma_min: d.sigma_min,
+                lambda: d.lambda,
+                scale: d.scale,
+                eps_p_m: d.eps_p,
+                newton_residual: d.residual,
+            })
+            .collect(),
+        profile: settings.time_scaling.to_string(),
+        within_limits: check.first_violation().is_none(),
+        first_violation: check.first_violation().map(|v| task.describe_violation(v)),
+        peak_speed_ratio,
+        elapsed_s: elapsed,
+    })
+}

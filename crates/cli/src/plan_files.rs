@@ -1,0 +1,213 @@
+//! The files of `coop plan --out`: the trajectory and error series of each run as CSV, streamed
+//! while it plans, and the resolved task as `task.json` (formats in docs/task-format.md).
+
+use std::io::{self, Write as _};
+use std::path::Path;
+
+use anyhow::Context as _;
+use coop::files::AtomicFile;
+use coop::planner::{Mode, StepView, StepVisitor};
+use coop::task::Task;
+use serde::Serialize;
+
+use crate::output::matrix_rows;
+
+/// Streams every instant of a run to `trajectory-<mode>-N<steps>.csv` and
+/// `errors-<mode>-N<steps>.csv`; keeps nothing of the plan in memory.
+pub struct CsvWriter {
+    trajectory: AtomicFile,
+    errors: AtomicFile,
+    names: Vec<String>,
+    /// The q columns of the trajectory file.
+    dof: usize,
+    failure: Option<io::Error>,
+}
+
+impl CsvWriter {
+    /// Creates both files and writes their headers.
+    pub fn create(dir: &Path, task: &Task, n: usize, mode: Mode) -> anyhow::Result<Self> {
+        let names: Vec<String> = task.arms.iter().map(|a| a.name.clone()).collect();
+        let mut trajectory = AtomicFile::create(dir, &format!("trajectory-{mode}-N{n}.csv"))?;
+        let mut errors = AtomicFile::create(dir, &format!("errors-{mode}-N{n}.csv"))?;
+        // One row per arm and instant: as many q columns as the arm with the most joints has,
+        // the cells past an arm's own joints left empty.
+        let dof = task
+            .system
+            .arms()
+            .iter()
+            .map(|a| a.model.dof())
+            .max()
+            .unwrap_or(6);
+        let joints: Vec<String> = (1..=dof).map(|j| format!("q{j}")).collect();
+        let sigmas: Vec<String> = names.iter().map(|a| format!("sigma_min_{a}")).collect();
+        (|| -> io::Result<()> {
+            writeln!(trajectory.writer(), "step,t,arm,{}", joints.join(","))?;
+            writeln!(
+                errors.writer(),
+                "step,t,eps_p_m,eps_o_rad,master_position_error_m,master_orientation_error_rad,{}",
+                sigmas.join(",")
+            )
+        })()
+        .context("cannot write the CSV headers")?;
+        Ok(Self {
+            trajectory,
+            errors,
+            names,
+            dof,
+            failure: None,
+        })
+    }
+
+    fn write(&mut self, s: &StepView<'_>) -> io::Result<()> {
+        // `{:?}` prints the shortest text that reads back to the same f64.
+        for (name, q) in self.names.iter().zip(s.q) {
+            let w = self.trajectory.writer();
+            write!(w, "{},{:?},{name}", s.step, s.t)?;
+            for v in q {
+                write!(w, ",{v:?}")?;
+            }
+            for _ in q.len()..self.dof {
+                write!(w, ",")?;
+            }
+            writeln!(w)?;
+        }
+        let w = self.errors.writer();
+        let m = &s.metrics;
+        write!(
+            w,
+            "{},{:?},{:?},{:?},{:?},{:?}",
+            s.step, s.t, m.eps_p, m.eps_o, m.master_position_error, m.master_orientation_error
+        )?;
+        for sigma in s.sigma_min {
+            write!(w, ",{sigma:?}")?;
+        }
+        writeln!(w)
+    }
+
+    /// Renames both files into place, or removes them if a write failed.
+    pub fn commit(self) -> anyhow::Result<()> {
+        if let Some(error) = self.failure {
+            self.trajectory.discard();
+            self.errors.discard();
+            return Err(error).context("cannot write the CSV files");
+        }
+        self.trajectory.commit()?;
+        Ok(self.errors.commit()?)
+    }
+
+    /// Removes both files (the run failed).
+    pub fn discard(self) {
+        self.trajectory.discard();
+        self.errors.discard();
+    }
+}
+
+impl StepVisitor for CsvWriter {
+    fn visit(&mut self, step: &StepView<'_>) {
+        if self.failure.is_none()
+            && let Err(error) = self.write(step)
+        {
+            self.failure = Some(error);
+        }
+    }
+}
+
+type Matrix = [[f64; 4]; 4];
+
+#[derive(Serialize)]
+struct TaskJson {
+    name: String,
+    description: String,
+    source: String,
+    units: &'static str,
+    world_from_tool: &'static str,
+    arms: Vec<ArmJson>,
+    master: usize,
+    master_name: String,
+    grasp_form: &'static str,
+    applied_to: &'static str,
+    world_from_master_grasp_initial: Matrix,
+    world_from_master_grasp_final: Matrix,
+    world_from_frame_initial: Matrix,
+    frame_from_master_grasp: Matrix,
+    object: Option<ObjectJson>,
+    t_f: f64,
+    steps: Vec<usize>,
+    modes: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct ArmJson {
+    name: String,
+    robot_file: String,
+    robot_embedded: bool,
+    base_link: Option<String>,
+    tip_link: Option<String>,
+    world_from_base: Matrix,
+    flange_from_tool: Matrix,
+    tool_from_grasp: Matrix,
+    master_grasp_from_grasp: Matrix,
+}
+
+#[derive(Serialize)]
+struct ObjectJson {
+    world_from_object: Option<Matrix>,
+    size: Option<[f64; 3]>,
+}
+
+/// Writes the resolved task, with the N and modes of the runs, to `dir/task.json`.
+pub fn write_task_json(
+    dir: &Path,
+    task: &Task,
+    steps: &[usize],
+    modes: &[Mode],
+) -> anyhow::Result<()> {
+    let system = &task.system;
+    let arms = task
+        .arms
+        .iter()
+        .zip(system.arms())
+        .enumerate()
+        .map(|(i, (t, a))| ArmJson {
+            name: t.name.clone(),
+            robot_file: std::fs::canonicalize(&t.robot_file)
+                .unwrap_or_else(|_| t.robot_file.clone())
+                .display()
+                .to_string(),
+            robot_embedded: t.embedded,
+            base_link: t.chain.base_link.clone(),
+            tip_link: t.chain.tip_link.clone(),
+            world_from_base: matrix_rows(&a.world_from_base),
+            flange_from_tool: matrix_rows(&t.flange_from_tool),
+            tool_from_grasp: matrix_rows(&a.tool_from_grasp),
+            master_grasp_from_grasp: matrix_rows(system.master_grasp_from_grasp(i)),
+        })
+        .collect();
+    let json = TaskJson {
+        name: task.name.clone(),
+        description: task.description.clone(),
+        source: task.source.display().to_string(),
+        units: "metres, radians, seconds; q in each robot file's joint convention",
+        world_from_tool: "world_from_base * base_from_tool(q), base_from_tool = FK of robot_file with flange_from_tool as its tool; grasp frame = world_from_tool * tool_from_grasp",
+        arms,
+        master: system.master(),
+        master_name: task.arms[system.master()].name.clone(),
+        grasp_form: task.grasp_form.as_str(),
+        applied_to: task.applied_to.as_str(),
+        world_from_master_grasp_initial: matrix_rows(&task.motion.world_from_master_grasp(0.0)),
+        world_from_master_grasp_final: matrix_rows(&task.motion.world_from_master_grasp(1.0)),
+        world_from_frame_initial: matrix_rows(&task.motion.world_from_frame_initial),
+        frame_from_master_grasp: matrix_rows(&task.motion.frame_from_master_grasp),
+        object: task.object.as_ref().map(|o| ObjectJson {
+            world_from_object: o.world_from_object.as_ref().map(matrix_rows),
+            size: o.size,
+        }),
+        t_f: task.duration,
+        steps: steps.to_vec(),
+        modes: modes.iter().map(|m| m.to_string()).collect(),
+    };
+    let mut file = AtomicFile::create(dir, "task.json")?;
+    serde_json::to_writer_pretty(file.writer(), &json)?;
+    writeln!(file.writer())?;
+    Ok(file.commit()?)
+}

@@ -1,0 +1,147 @@
+//! The human side of `coop plan`: the title line, the runs table, and plan errors with their
+//! context and hints.
+
+use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use coop::planner::{Mode, PlanError};
+use coop::task::Task;
+
+use crate::run_json::RunJson;
+
+/// The line above the table: the task, its arms and master, the motion's frame and t_f.
+pub fn title(task: &Task) -> String {
+    let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
+    let master = &task.arms[task.system.master()].name;
+    let frame = match task.applied_to {
+        coop::task::AppliedTo::MasterGrasp => "the master's grasp frame",
+        coop::task::AppliedTo::Object => "the object frame",
+    };
+    let embedded = if task.arms.iter().any(|a| a.embedded) {
+        ", embedded"
+    } else {
+        ""
+    };
+    format!(
+        "task {} ({}{embedded}): arms {} (master {master}), motion on {frame}, t_f = {} s",
+        task.name,
+        task.source.display(),
+        names.join(", "),
+        task.duration
+    )
+}
+
+/// A plan error with the task, mode and N in front, and a hint where one helps.
+pub fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow::Error {
+    let hint = hint(task, error);
+    anyhow::anyhow!(
+        "task {} ({}), {mode}, N = {n}: {error}{hint}",
+        task.name,
+        task.source.display()
+    )
+}
+
+/// A figure for a person: 4 significant digits, scientific when small or large.
+fn figure(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 {
+        "0".into()
+    } else if !x.is_finite() {
+        format!("{x}")
+    } else if (1e-3..1e5).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
+    let mut table = Table::new();
+    table.load_style(UTF8_FULL_CONDENSED);
+    let mut header: Vec<String> = [
+        "N",
+        "mode",
+        "ε_p max (mm)",
+        "ε_p final (mm)",
+        "ε_o max (°)",
+        "master max (mm)",
+        "master max (°)",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    header.extend(task.arms.iter().map(|a| format!("σ_min {}", a.name)));
+    header.extend(["t_f (s)".into(), "limits".into(), "time (ms)".into()]);
+    table.set_header(header);
+    for run in runs {
+        let mut row = vec![
+            run.steps.to_string(),
+            run.mode.clone(),
+            figure(run.eps_p_max_m * 1e3),
+            figure(run.eps_p_final_m * 1e3),
+            figure(run.eps_o_max_rad.to_degrees()),
+            figure(run.master_position_error_max_m * 1e3),
+            figure(run.master_orientation_error_max_rad.to_degrees()),
+        ];
+        row.extend(run.sigma_min.iter().map(|s| format!("{s:.4}")));
+        row.push(figure(run.duration_s));
+        row.push(match (&run.first_violation, run.peak_speed_ratio) {
+            (Some(_), _) => "crossed (see below)".into(),
+            (None, Some(r)) => format!("ok, speed {:.0} %", r * 100.0),
+            (None, None) => "ok".into(),
+        });
+        row.push(format!("{:.1}", run.elapsed_s * 1e3));
+        table.add_row(row);
+    }
+    let mut text = format!("{table}\n");
+    for run in runs {
+        if let Some(violation) = &run.first_violation {
+            text += &format!("N = {}, {}: {violation}\n", run.steps, run.mode);
+        }
+        if let (Some(first), Some(last)) = (run.degraded_steps.first(), run.degraded_steps.last()) {
+            let lowest = run
+                .degraded_steps
+                .iter()
+                .min_by(|a, b| a.sigma_min.total_cmp(&b.sigma_min))
+                .unwrap_or(first);
+            text += &format!(
+                "N = {}, {}: {} degraded steps near a singularity (damped, slowed; t = {:.3} .. \
+                 {:.3} s, {} steps in all, t_f {:.3} s): lowest sigma_min {:.2e} ({}), eps_p \
+                 max {} mm on them, {} mm elsewhere\n",
+                run.steps,
+                run.mode,
+                run.degraded_steps.len(),
+                first.t,
+                last.t,
+                run.steps_taken,
+                run.duration_s,
+                lowest.sigma_min,
+                lowest.arm,
+                figure(run.eps_p_max_degraded_m.unwrap_or(0.0) * 1e3),
+                figure(run.eps_p_max_regular_m * 1e3),
+            );
+        }
+    }
+    text
+}
+
+/// Extra words for errors whose cause is often a unit mistake.
+fn hint(task: &Task, error: &PlanError) -> String {
+    let PlanError::Unreachable { arm, .. } = error else {
+        return String::new();
+    };
+    let Some(i) = task.arms.iter().position(|a| &a.name == arm) else {
+        return String::new();
+    };
+    let target = task
+        .system
+        .desired_base_from_tool(i, &task.motion.world_from_master_grasp(0.0));
+    let distance = target.translation.vector.norm();
+    let unit = if distance > 50.0 {
+        ": were they given in millimetres?"
+    } else {
+        ""
+    };
+    format!(
+        " (its tool target is {distance:.3} m from its base origin; lengths in task files are metres{unit})"
+    )
+}

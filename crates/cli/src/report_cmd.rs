@@ -1,0 +1,64 @@
+//! `coop report`: the figures and report.html of a task's plans (drawn by `coop-report`).
+
+use std::path::PathBuf;
+
+use anyhow::bail;
+use clap::Args;
+use coop::planner::Mode;
+use coop::task::load_task;
+use coop_report::{ReportError, write_report};
+
+use crate::stdout::print;
+
+/// Arguments of `coop report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Task file (TOML; format in docs/task-format.md).
+    task: PathBuf,
+    /// Write the figures and report.html here (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Numbers of steps N, comma-separated (default: the task's `steps`).
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    steps: Option<Vec<usize>>,
+    /// Modes, comma-separated (default: the task's `mode`).
+    #[arg(long, value_delimiter = ',', value_name = "MODE,..")]
+    mode: Option<Vec<Mode>>,
+    /// Also write each figure as a PNG beside its SVG (same pixels on every machine: one
+    /// embedded font).
+    #[arg(long)]
+    png: bool,
+    /// Replace figures that are already in DIR.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs `coop report`.
+pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
+    let task = load_task(&args.task)?;
+    let steps = args.steps.clone().unwrap_or_else(|| task.steps.clone());
+    if let Some(&bad) = steps
+        .iter()
+        .find(|&&n| !(1..=coop::planner::MAX_STEPS).contains(&n))
+    {
+        bail!("--steps: {}", coop::task::steps_message(bad as i128));
+    }
+    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    let text = report(&task, &steps, &modes, &args.out, args.png, args.force)?;
+    print(&text)
+}
+
+/// [`write_report`], with the flag that overrides a refusal named.
+pub fn report(
+    task: &coop::Task,
+    steps: &[usize],
+    modes: &[Mode],
+    dir: &std::path::Path,
+    png: bool,
+    force: bool,
+) -> anyhow::Result<String> {
+    write_report(task, steps, modes, dir, png, force).map_err(|e| match e {
+        ReportError::Exists { .. } => anyhow::anyhow!("{e}; pass --force to replace them"),
+        other => other.into(),
+    })
+}

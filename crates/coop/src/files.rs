@@ -1,0 +1,166 @@
+//! Result files written whole or not at all: each is written under a hidden temporary name in
+//! its directory and renamed into place when complete, so a run killed mid-write never leaves a
+//! half file under a final name.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A result file that could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FileError {
+    /// The temporary file cannot be created.
+    #[error("cannot create {}", .path.display())]
+    Create {
+        /// The temporary file.
+        path: PathBuf,
+        /// The system's error.
+        #[source]
+        source: io::Error,
+    },
+    /// Writing to the temporary file failed.
+    #[error("cannot write {}", .path.display())]
+    Write {
+        /// The temporary file.
+        path: PathBuf,
+        /// The system's error.
+        #[source]
+        source: io::Error,
+    },
+    /// The complete file cannot be renamed to its final name.
+    #[error("cannot rename {} to {}", .from.display(), .to.display())]
+    Rename {
+        /// The temporary file.
+        from: PathBuf,
+        /// The final name.
+        to: PathBuf,
+        /// The system's error.
+        #[source]
+        source: io::Error,
+    },
+}
+
+/// Writes `bytes` to `dir/name` through an [`AtomicFile`].
+///
+/// # Errors
+///
+/// [`FileError`], naming the file.
+pub fn write_atomically(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), FileError> {
+    let mut file = AtomicFile::create(dir, name)?;
+    if let Err(source) = file.writer().write_all(bytes) {
+        let path = file.temporary.clone();
+        file.discard();
+        return Err(FileError::Write { path, source });
+    }
+    file.commit()
+}
+
+/// A file written under the temporary name `.<name>.<pid>.<serial>.tmp` in its directory and
+/// renamed to `name` by [`AtomicFile::commit`].
+#[derive(Debug)]
+pub struct AtomicFile {
+    path: PathBuf,
+    temporary: PathBuf,
+    writer: BufWriter<File>,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file for `dir/name`.
+    ///
+    /// # Errors
+    ///
+    /// [`FileError::Create`].
+    pub fn create(dir: &Path, name: &str) -> Result<Self, FileError> {
+        let path = dir.join(name);
+        // Unique per file in this process: a batch may run the same (N, mode) twice, in
+        // parallel; each writes its own temporary file and the renames replace one another.
+        static NEXT: AtomicUsize = AtomicUsize::new(0);
+        let serial = NEXT.fetch_add(1, Ordering::Relaxed);
+        let temporary = dir.join(format!(".{name}.{}.{serial}.tmp", std::process::id()));
+        let file = File::create(&temporary).map_err(|source| FileError::Create {
+            path: temporary.clone(),
+            source,
+        })?;
+        Ok(Self {
+            path,
+            temporary,
+            writer: BufWriter::new(file),
+        })
+    }
+
+    /// The buffered writer of the temporary file.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        &mut self.writer
+    }
+
+    /// The temporary file's path.
+    pub fn temporary(&self) -> &Path {
+        &self.temporary
+    }
+
+    /// Flushes the file and renames it to its final name.
+    ///
+    /// # Errors
+    ///
+    /// [`FileError::Write`] or [`FileError::Rename`].
+    pub fn commit(self) -> Result<(), FileError> {
+        let Self {
+            path,
+            temporary,
+            writer,
+        } = self;
+        let file = writer.into_inner().map_err(|e| FileError::Write {
+            path: temporary.clone(),
+            source: e.into_error(),
+        })?;
+        drop(file);
+        std::fs::rename(&temporary, &path).map_err(|source| FileError::Rename {
+            from: temporary,
+            to: path,
+            source,
+        })
+    }
+
+    /// Removes the temporary file (best effort: a leftover temporary file is harmless).
+    pub fn discard(self) {
+        drop(self.writer);
+        let _ = std::fs::remove_file(&self.temporary);
+    }
+}
+
+/// Removes the temporary files (`.<name>.<pid>.<serial>.tmp`) that runs killed mid-write left in
+/// `dir`: those whose process is gone. A process is known to be alive only where `/proc` tells
+/// (Linux); elsewhere nothing is removed, so a concurrent run's files are never touched.
+pub fn remove_stale_temporaries(dir: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
+            continue;
+        };
+        // `<result name>.<pid>.<serial>`: the pid is the second field from the end.
+        let mut fields = stem.rsplit('.');
+        let (Some(serial), Some(pid)) = (fields.next(), fields.next()) else {
+            continue;
+        };
+        if serial.parse::<usize>().is_err() {
+            continue;
+        }
+        if let Ok(pid) = pid.parse::<u32>()
+            && pid != std::process::id()
+            && !proc.join(pid.to_string()).exists()
+        {
+            // Best effort: a file that cannot be removed only stays where it was.
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! One way in from Rust: plan a loaded task for one (N, mode), with its joint limits checked.
+//!
+//! ```
+//! use coop::planner::Mode;
+//!
+//! let task = coop::load_task(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks/paper-rx90l.toml"))?;
+//! let run = task.plan(400, Mode::OpenLoop)?;
+//! assert!(run.summary.metrics.eps_p.max < 1e-3); // the paper: under 1 mm at N = 400
+//! assert!(run.limits.first_violation().is_none());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use coop_planner::{
+    LimitCheck, LimitKind, Mode, PlanError, PlannerSettings, RunSummary, StepView, StepVisitor,
+    Violation, plan,
+};
+
+use crate::task::Task;
+
+/// What one run of a task gives: the planner's summary and every joint against its limits.
+#[derive(Clone, Debug)]
+pub struct TaskRun {
+    /// The planner's summary (metrics, sigma_min, degraded steps, ...).
+    pub summary: RunSummary,
+    /// Each joint's range, peak speed and acceleration against its robot file's limits.
+    pub limits: LimitCheck,
+}
+
+impl TaskRun {
+    /// The largest peak speed over its limit, over the joints with a known speed limit.
+    pub fn peak_speed_ratio(&self) -> Option<f64> {
+        self.limits
+            .joints()
+            .iter()
+            .flatten()
+            .filter_map(|j| j.speed_ratio())
+            .reduce(f64::max)
+    }
+}
+
+impl Task {
+    /// Plans the task with `steps` instants in `mode`, under the task's own settings, and checks
+    /// every joint against its limits.
+    ///
+    /// # Errors
+    ///
+    /// The planner's [`PlanError`] (a singular arm, an unreachable start, ...).
+    pub fn plan(&self, steps: usize, mode: Mode) -> Result<TaskRun, PlanError> {
+        self.plan_visited(steps, mode, &mut ())
+    }
+
+    /// As [`Task::plan`], and `visitor` sees every instant (a CSV writer, a recorder for
+    /// figures); it stays with the caller, whether the plan succeeds or not.
+    ///
+    /// # Errors
+    ///
+    /// As [`Task::plan`].
+    pub fn plan_visited<V: StepVisitor>(
+        &self,
+        steps: usize,
+        mode: Mode,
+        visitor: &mut V,
+    ) -> Result<TaskRun, PlanError> {
+        self.plan_with(&self.settings(steps, mode), visitor)
+    }
+
+    /// As [`Task::plan_visited`], under `settings` in place of the task's own (for example a
+    /// shorter duration).
+    ///
+    /// # Errors
+    ///
+    /// As [`Task::plan`].
+    pub fn plan_with<V: StepVisitor>(
+        &self,
+        settings: &PlannerSettings,
+        visitor: &mut V,
+    ) -> Result<TaskRun, PlanError> {
+        let mut both = (Lend(visitor), LimitCheck::new(&self.system));
+        let summary = plan(
+            &self.system,
+            &self.motion,
+            &self.initial,
+            settings,
+            &mut both,
+        )?;
+        Ok(TaskRun {
+            summary,
+            limits: both.1,
+        })
+    }
+
+    /// A limit violation in words: arm, joint, what, the value and the limit, and when.
+    pub fn describe_violation(&self, v: &Violation) -> String {
+        let arm = &self.arms[v.arm].name;
+        let prismatic = self.system.arms()[v.arm]
+            .model
+            .joints()
+            .get(v.joint - 1)
+            .is_some_and(|j| j.kind == coop_kinematics::JointKind::Prismatic);
+        let length = if prismatic { "m" } else { "rad" };
+        let (value, limit) = (v.value, v.limit);
+        let unit = match v.kind {
+            LimitKind::Position => length.to_owned(),
+            LimitKind::Velocity => format!("{length}/s"),
+            LimitKind::Acceleration => format!("{length}/s^2"),
+        };
+        let relation = match v.kind {
+            LimitKind::Position => "beyond its limit",
+            _ => "above its limit",
+        };
+        format!(
+            "arm `{arm}` joint {} {} {value:.4} {unit} {relation} {limit:.4} {unit} at t = {:.4} s",
+            v.joint,
+            v.kind.as_str(),
+            v.t
+        )
+    }
+}
+
+/// A borrowed visitor, lent to the planner beside the limit check (a blanket impl for `&mut V`
+/// would overlap the planner's impl for closures).
+struct Lend<'a, V>(&'a mut V);
+
+impl<V: StepVisitor> StepVisitor for Lend<'_, V> {
+    fn visit(&mut self, step: &StepView<'_>) {
+        self.0.visit(step);
+    }
+}
