@@ -5,18 +5,50 @@
 
 use std::path::Path;
 
-/// The error enums and the files that define them.
-const ENUMS: [(&str, &str); 9] = [
-    ("NotRigid", "crates/se3/src/matrix.rs"),
-    ("RobotFileErrorKind", "crates/kinematics/src/load.rs"),
-    ("ModelError", "crates/kinematics/src/model.rs"),
-    ("JointVectorError", "crates/kinematics/src/fk.rs"),
-    ("StepError", "crates/kinematics/src/step.rs"),
-    ("IkError", "crates/kinematics/src/ik/mod.rs"),
-    ("GraspError", "crates/grasp/src/lib.rs"),
-    ("PlanError", "crates/planner/src/lib.rs"),
-    ("TaskErrorKind", "crates/coop/src/task.rs"),
-];
+/// Every error enum of the workspace's libraries: each `pub enum` that derives
+/// `thiserror::Error` in a `src/` file of `crates/`, with the file's text. Found by reading the
+/// tree, so an enum added or moved to another file is checked without editing this test.
+fn error_enums(repo: &Path) -> Vec<(String, String)> {
+    let mut files = Vec::new();
+    let mut dirs: Vec<_> = std::fs::read_dir(repo.join("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("src"))
+        .collect();
+    while let Some(dir) = dirs.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for entry in entries {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                files.push(path);
+            }
+        }
+    }
+    let mut enums = Vec::new();
+    for file in files {
+        let source = std::fs::read_to_string(&file).unwrap();
+        let mut derives_error = false;
+        for line in source.lines().map(str::trim) {
+            if line.starts_with("#[derive(") {
+                derives_error = line.contains("thiserror::Error");
+            } else if let Some(rest) = line.strip_prefix("pub enum ") {
+                if derives_error {
+                    let name: String = rest
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    enums.push((name, source.clone()));
+                }
+                derives_error = false;
+            } else if !(line.starts_with("#[") || line.starts_with("///")) {
+                derives_error = false;
+            }
+        }
+    }
+    assert!(enums.len() >= 9, "only {} error enums found", enums.len());
+    enums
+}
 
 /// The variant names of `pub enum name { .. }` in `source`: identifiers that start a line at the
 /// enum's own brace depth.
@@ -50,9 +82,8 @@ fn every_error_variant_is_in_the_catalogue() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let doc = std::fs::read_to_string(repo.join("docs/errors.md")).unwrap();
     let mut count = 0;
-    for (name, file) in ENUMS {
-        let source = std::fs::read_to_string(repo.join(file)).unwrap();
-        let found = variants(&source, name);
+    for (name, source) in error_enums(&repo) {
+        let found = variants(&source, &name);
         assert!(found.len() >= 2, "{name}: only {found:?}");
         for variant in found {
             let entry = format!("`{name}::{variant}`");
@@ -71,10 +102,9 @@ fn the_catalogue_names_no_variant_that_does_not_exist() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let doc = std::fs::read_to_string(repo.join("docs/errors.md")).unwrap();
     let mut all = Vec::new();
-    for (name, file) in ENUMS {
-        let source = std::fs::read_to_string(repo.join(file)).unwrap();
+    for (name, source) in error_enums(&repo) {
         all.extend(
-            variants(&source, name)
+            variants(&source, &name)
                 .into_iter()
                 .map(|v| format!("{name}::{v}")),
         );
