@@ -26,6 +26,7 @@
 
 mod dh;
 mod exact_array;
+pub mod fields;
 mod fk;
 pub mod ik;
 mod load;

@@ -11,6 +11,7 @@ use serde::Deserialize;
 
 use crate::dh::{DhConvention, DhJoint, DhTable};
 use crate::exact_array::ExactArray;
+use crate::fields::{self, FieldError};
 use crate::model::{ArmModel, JointKind, JointLimits, ModelError};
 
 /// A robot file that cannot be loaded: the file, and what is wrong where.
@@ -323,7 +324,8 @@ struct JointSection {
 }
 
 /// Reads a quantity given either in the base unit (`name`) or in degrees (`name_deg`), never both.
-/// `scale` converts the base-unit field (1 for radians, the length unit for lengths).
+/// `scale` converts the base-unit field (1 for radians, the length unit for lengths). Position
+/// limits may be infinite (no limit); every other value must be finite.
 fn one_of(
     at: &str,
     name: &str,
@@ -331,28 +333,13 @@ fn one_of(
     degrees: Option<f64>,
     scale: f64,
 ) -> Result<Option<f64>, RobotFileErrorKind> {
-    let field = |suffix: &str| format!("{at}.{name}{suffix}");
-    let value = match (plain, degrees) {
-        (Some(_), Some(_)) => {
-            return Err(RobotFileErrorKind::Field {
-                field: field(""),
-                message: format!("give either `{name}` or `{name}_deg`, not both"),
-            });
-        }
-        (Some(v), None) => Some((v * scale, field(""))),
-        (None, Some(v)) => Some((v.to_radians(), field("_deg"))),
-        (None, None) => None,
+    let Some(read) = fields::one_of(at, name, plain, degrees, scale)? else {
+        return Ok(None);
     };
-    match value {
-        Some((v, field)) if v.is_nan() || (v.is_infinite() && !is_limit(name)) => {
-            Err(RobotFileErrorKind::Field {
-                field,
-                message: format!("{v} is not a finite number"),
-            })
-        }
-        Some((v, _)) => Ok(Some(v)),
-        None => Ok(None),
+    if read.value.is_infinite() && is_limit(name) {
+        return Ok(Some(read.value));
     }
+    Ok(Some(fields::finite(&read.field, read.value)?))
 }
 
 fn is_limit(name: &str) -> bool {
@@ -379,23 +366,10 @@ impl PoseSection {
         let xyz = self.xyz.map_or([0.0; 3], |a| a.0);
         let mut t = [0.0; 3];
         for (i, v) in xyz.iter().enumerate() {
-            t[i] = finite(format!("{at}.xyz[{i}]"), v * length_scale)?;
+            t[i] = fields::finite(&format!("{at}.xyz[{i}]"), v * length_scale)?;
         }
-        let rpy = match (self.rpy.map(|a| a.0), self.rpy_deg.map(|a| a.0)) {
-            (Some(_), Some(_)) => {
-                return Err(RobotFileErrorKind::Field {
-                    field: format!("{at}.rpy"),
-                    message: "give either `rpy` or `rpy_deg`, not both".into(),
-                });
-            }
-            (Some(r), None) => (r, ""),
-            (None, Some(r)) => (r.map(f64::to_radians), "_deg"),
-            (None, None) => ([0.0; 3], ""),
-        };
-        for (i, v) in rpy.0.iter().enumerate() {
-            finite(format!("{at}.rpy{}[{i}]", rpy.1), *v)?;
-        }
-        let [roll, pitch, yaw] = rpy.0;
+        let rpy = fields::rpy(at, self.rpy.map(|a| a.0), self.rpy_deg.map(|a| a.0))?;
+        let [roll, pitch, yaw] = rpy.map_or([0.0; 3], |r| r.value);
         Ok(Isometry3::from_parts(
             Translation3::new(t[0], t[1], t[2]),
             UnitQuaternion::from_euler_angles(roll, pitch, yaw),
@@ -519,9 +493,19 @@ impl DhFile {
 }
 
 fn missing(at: &str, name: &str) -> RobotFileErrorKind {
-    RobotFileErrorKind::Field {
-        field: format!("{at}.{name}"),
-        message: format!("missing: give `{name}` (radians) or `{name}_deg`"),
+    fields::FieldError::Missing {
+        at: at.to_owned(),
+        name: name.to_owned(),
+    }
+    .into()
+}
+
+impl From<FieldError> for RobotFileErrorKind {
+    fn from(e: FieldError) -> Self {
+        RobotFileErrorKind::Field {
+            field: e.field(),
+            message: e.message(),
+        }
     }
 }
 
