@@ -15,7 +15,7 @@ const ENUMS: [(&str, &str); 9] = [
     ("IkError", "crates/kinematics/src/ik/mod.rs"),
     ("GraspError", "crates/grasp/src/lib.rs"),
     ("PlanError", "crates/planner/src/lib.rs"),
-    ("TaskErrorKind", "crates/coop/src/task.rs"),
+    ("TaskErrorKind", "crates/coop/src/task/error.rs"),
 ];
 
 /// The variant names of `pub enum name { .. }` in `source`: identifiers that start a line at the
