@@ -306,7 +306,7 @@ pub mod ring {
     ///
     /// The generator's or the task reader's message (an arm count the generator refuses).
     pub fn task(arms: usize, pairs: MetricPairs) -> Result<Task, String> {
-        let text = coop::generate::ring_task(arms, None)?;
+        let text = coop::generate::ring_task(arms, None).map_err(|e| e.to_string())?;
         let tasks = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tasks");
         let mut task = Task::from_toml_str(&text, &tasks).map_err(|e| e.to_string())?;
         task.settings.metric_pairs = pairs;

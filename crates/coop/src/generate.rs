@@ -5,7 +5,7 @@
 //! up 0.2 m and a turn about the vertical. The geometry scales with m so that neighbouring bases
 //! stay at least 0.8 m apart along the ring while every grasp stays 0.85 m in front of its base:
 //!
-//! - base ring radius `R = max(1.5, 0.8 m / (2 pi))` (or `--radius R`);
+//! - base ring radius `R = max(1.5, 0.8 m / (2 pi))` (or the `radius` argument);
 //! - disc radius `r = R - 0.85`;
 //! - turn angle `min(15 deg, 0.35 m / r)`, so that no grasp point moves more than 0.35 m along the
 //!   rim (a large disc turned by 15 deg would carry its rim out of the arms' reach).
@@ -89,37 +89,92 @@ impl RingGeometry {
     }
 }
 
-/// Checks the arguments of [`ring_task`]: 2 to [`MAX_ARMS`](crate::task::MAX_ARMS) arms, a finite radius leaving a disc of at
-/// least 0.2 m, neighbouring bases at least 0.75 m apart. The message names the option at fault.
-pub fn check_ring(arms: usize, radius: Option<f64>) -> Result<RingGeometry, String> {
+/// Arguments [`check_ring`] refuses: the message names the parameter and its value
+/// (`arms = 1: ...`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GenerateError {
+    /// Fewer than 2 arms.
+    #[error("arms = {arms}: a cooperative task needs at least 2 arms")]
+    TooFewArms {
+        /// The number of arms asked for.
+        arms: usize,
+    },
+    /// More arms than a task may have.
+    #[error("arms = {arms}: a task has at most {max} arms")]
+    TooManyArms {
+        /// The number of arms asked for.
+        arms: usize,
+        /// The limit, [`MAX_ARMS`](crate::task::MAX_ARMS).
+        max: usize,
+    },
+    /// A base ring radius that is not finite or leaves a disc smaller than [`MIN_DISC_RADIUS`].
+    #[error(
+        "radius = {radius}: the base ring radius must be at least {min} m (the disc's radius is \
+         the ring's minus {GRASP_DISTANCE} m, and must be at least {MIN_DISC_RADIUS} m)"
+    )]
+    RadiusTooSmall {
+        /// The radius asked for (m).
+        radius: f64,
+        /// The smallest radius accepted (m).
+        min: f64,
+    },
+    /// Neighbouring bases closer than [`MIN_BASE_SPACING`] on the ring.
+    #[error(
+        "radius = {radius}: {arms} bases on this ring are only {spacing:.3} m apart (at least \
+         {min_spacing} m needed; the default radius for {arms} arms is {default_radius:.3} m)"
+    )]
+    BasesTooClose {
+        /// The radius asked for (m).
+        radius: f64,
+        /// The number of arms.
+        arms: usize,
+        /// The chord between neighbouring bases on this ring (m).
+        spacing: f64,
+        /// The smallest spacing accepted (m), [`MIN_BASE_SPACING`].
+        min_spacing: f64,
+        /// [`default_ring_radius`] for this number of arms (m).
+        default_radius: f64,
+    },
+}
+
+impl GenerateError {
+    /// The parameter at fault: `"arms"` or `"radius"`.
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            GenerateError::TooFewArms { .. } | GenerateError::TooManyArms { .. } => "arms",
+            GenerateError::RadiusTooSmall { .. } | GenerateError::BasesTooClose { .. } => "radius",
+        }
+    }
+}
+
+/// Checks the arguments of [`ring_task`]: 2 to [`MAX_ARMS`](crate::task::MAX_ARMS) arms, a
+/// finite radius leaving a disc of at least 0.2 m, neighbouring bases at least 0.75 m apart.
+pub fn check_ring(arms: usize, radius: Option<f64>) -> Result<RingGeometry, GenerateError> {
     if arms < 2 {
-        return Err(format!(
-            "--arms {arms}: a cooperative task needs at least 2 arms"
-        ));
+        return Err(GenerateError::TooFewArms { arms });
     }
     if arms > crate::task::MAX_ARMS {
-        return Err(format!(
-            "--arms {arms}: a task has at most {} arms",
-            crate::task::MAX_ARMS
-        ));
+        return Err(GenerateError::TooManyArms {
+            arms,
+            max: crate::task::MAX_ARMS,
+        });
     }
     let g = RingGeometry::new(arms, radius);
     if !g.radius.is_finite() || g.disc_radius < MIN_DISC_RADIUS {
-        return Err(format!(
-            "--radius {}: the base ring radius must be at least {} m (the disc's radius is the \
-             ring's minus {GRASP_DISTANCE} m, and must be at least {MIN_DISC_RADIUS} m)",
-            g.radius,
-            GRASP_DISTANCE + MIN_DISC_RADIUS
-        ));
+        return Err(GenerateError::RadiusTooSmall {
+            radius: g.radius,
+            min: GRASP_DISTANCE + MIN_DISC_RADIUS,
+        });
     }
     if g.base_spacing < MIN_BASE_SPACING {
-        return Err(format!(
-            "--radius {}: {arms} bases on this ring are only {:.3} m apart (at least \
-             {MIN_BASE_SPACING} m needed; the default radius for {arms} arms is {:.3} m)",
-            g.radius,
-            g.base_spacing,
-            default_ring_radius(arms)
-        ));
+        return Err(GenerateError::BasesTooClose {
+            radius: g.radius,
+            arms,
+            spacing: g.base_spacing,
+            min_spacing: MIN_BASE_SPACING,
+            default_radius: default_ring_radius(arms),
+        });
     }
     Ok(g)
 }
@@ -127,20 +182,20 @@ pub fn check_ring(arms: usize, radius: Option<f64>) -> Result<RingGeometry, Stri
 /// The ring task for `arms` RX-90L arms (robot `../robots/rx90l.toml`, for a file in `tasks/`)
 /// with base ring radius `radius` (default [`default_ring_radius`]), as TOML text.
 ///
-/// Errors: the message of [`check_ring`] when it refuses the arguments.
-pub fn ring_task(arms: usize, radius: Option<f64>) -> Result<String, String> {
+/// Errors: the [`GenerateError`] of [`check_ring`] when it refuses the arguments.
+pub fn ring_task(arms: usize, radius: Option<f64>) -> Result<String, GenerateError> {
     ring_task_with_robot(arms, radius, RING_ROBOT)
 }
 
 /// [`ring_task`] with another robot path (written as given; relative to the task file's
 /// directory). The geometry is made for the RX-90L's reach.
 ///
-/// Errors: the message of [`check_ring`] when it refuses the arguments.
+/// Errors: the [`GenerateError`] of [`check_ring`] when it refuses the arguments.
 pub fn ring_task_with_robot(
     arms: usize,
     radius: Option<f64>,
     robot: &str,
-) -> Result<String, String> {
+) -> Result<String, GenerateError> {
     let g = check_ring(arms, radius)?;
     let robot = toml_string(robot);
     let mut s = String::new();
@@ -373,9 +428,41 @@ mod tests {
             assert!(g.disc_radius >= 0.6, "{g:?}");
             assert!(g.disc_radius * g.turn_deg.to_radians() <= MAX_RIM_TRAVEL + 1e-12);
         }
-        assert!(check_ring(1, None).is_err());
-        assert!(check_ring(8, Some(1.0)).is_err());
-        assert!(check_ring(64, Some(3.0)).is_err());
-        assert!(check_ring(4, Some(f64::NAN)).is_err());
+        assert_eq!(
+            check_ring(1, None),
+            Err(GenerateError::TooFewArms { arms: 1 })
+        );
+        assert!(matches!(
+            check_ring(8, Some(1.0)),
+            Err(GenerateError::RadiusTooSmall { .. })
+        ));
+        assert!(matches!(
+            check_ring(64, Some(3.0)),
+            Err(GenerateError::BasesTooClose { .. })
+        ));
+        assert!(matches!(
+            check_ring(4, Some(f64::NAN)),
+            Err(GenerateError::RadiusTooSmall { .. })
+        ));
+    }
+
+    #[test]
+    fn messages_name_the_parameter_not_a_flag() {
+        let e = check_ring(257, None).unwrap_err();
+        assert_eq!(e.to_string(), "arms = 257: a task has at most 256 arms");
+        assert_eq!(e.parameter(), "arms");
+        let e = check_ring(4, Some(0.9)).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("radius = 0.9: the base ring radius must be at least 1.05 m"),
+            "{e}"
+        );
+        assert_eq!(e.parameter(), "radius");
+        let e = check_ring(64, Some(3.0)).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("radius = 3: 64 bases on this ring are only 0.294 m apart"),
+            "{e}"
+        );
     }
 }

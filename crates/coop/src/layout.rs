@@ -1,5 +1,5 @@
-//! Layout search (issue "Beyond the paper", point 8): the slaves' base placements that keep the
-//! arms best conditioned along the task's motion, subject to feasibility.
+//! Layout search: the slaves' base placements that keep the arms best conditioned along the
+//! task's motion, subject to feasibility.
 //!
 //! The paper picks its layout (h, b) by hand and says it "must be carefully selected". Here a
 //! grid of placements is searched: each candidate moves the slaves' bases (the object, its
@@ -44,55 +44,105 @@ pub struct LayoutAxis {
 /// The most candidates one search runs.
 pub const MAX_CANDIDATES: usize = 100_000;
 
+/// A grid [`parse_grid`] refuses: the message names the item at fault.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LayoutError {
+    /// An item is not of the form `KEY=START:STOP:COUNT`.
+    #[error("`{item}`: expected KEY=START:STOP:COUNT")]
+    Malformed {
+        /// The item as given.
+        item: String,
+    },
+    /// A key is none of `h`, `b`, `ARM.x`, `ARM.y`, `ARM.yaw_deg`.
+    #[error("`{key}`: unknown key (expected h, b, ARM.x, ARM.y or ARM.yaw_deg)")]
+    UnknownKey {
+        /// The key as given.
+        key: String,
+    },
+    /// A key names an arm the task does not have.
+    #[error("`{key}`: no arm is called `{arm}`")]
+    UnknownArm {
+        /// The key as given.
+        key: String,
+        /// The arm name in it.
+        arm: String,
+    },
+    /// A key names a coordinate other than `x`, `y` and `yaw_deg`.
+    #[error("`{key}`: unknown coordinate `{coordinate}` (expected x, y or yaw_deg)")]
+    UnknownCoordinate {
+        /// The key as given.
+        key: String,
+        /// The coordinate in it.
+        coordinate: String,
+    },
+    /// START or STOP is not a finite number.
+    #[error("`{item}`: `{value}` is not a finite number")]
+    NotFinite {
+        /// The item as given.
+        item: String,
+        /// The text that is not a finite number.
+        value: String,
+    },
+    /// COUNT is not a whole number of at least 1.
+    #[error("`{item}`: the count `{count}` must be a whole number >= 1")]
+    BadCount {
+        /// The item as given.
+        item: String,
+        /// The count as given.
+        count: String,
+    },
+    /// The same key in two items.
+    #[error("`{key}` is given twice")]
+    Repeated {
+        /// The key.
+        key: String,
+    },
+    /// No item at all.
+    #[error("the grid is empty: give at least one KEY=START:STOP:COUNT")]
+    Empty,
+    /// More than [`MAX_CANDIDATES`] candidates.
+    #[error("the grid has more than {max} candidates; use fewer values")]
+    TooManyCandidates {
+        /// The limit, [`MAX_CANDIDATES`].
+        max: usize,
+    },
+}
+
 /// Parses a grid, `KEY=START:STOP:COUNT` items separated by commas (COUNT values evenly from
 /// START to STOP; COUNT = 1 takes START), KEY one of `h`, `b`, `ARM.x`, `ARM.y`, `ARM.yaw_deg`.
-/// The message of an error names the item at fault.
-pub fn parse_grid(task: &Task, text: &str) -> Result<Vec<LayoutAxis>, String> {
+pub fn parse_grid(task: &Task, text: &str) -> Result<Vec<LayoutAxis>, LayoutError> {
     let mut axes: Vec<LayoutAxis> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (name, range) = item
-            .split_once('=')
-            .ok_or_else(|| format!("`{item}`: expected KEY=START:STOP:COUNT"))?;
-        let name = name.trim();
-        let key = match name {
-            "h" => LayoutKey::H,
-            "b" => LayoutKey::B,
-            _ => {
-                let (arm, coordinate) = name.rsplit_once('.').ok_or_else(|| {
-                    format!("`{name}`: unknown key (expected h, b, ARM.x, ARM.y or ARM.yaw_deg)")
-                })?;
-                let index = task
-                    .arms
-                    .iter()
-                    .position(|a| a.name == arm)
-                    .ok_or_else(|| format!("`{name}`: no arm is called `{arm}`"))?;
-                match coordinate {
-                    "x" => LayoutKey::X(index),
-                    "y" => LayoutKey::Y(index),
-                    "yaw_deg" => LayoutKey::YawDeg(index),
-                    other => {
-                        return Err(format!(
-                            "`{name}`: unknown coordinate `{other}` (expected x, y or yaw_deg)"
-                        ));
-                    }
-                }
-            }
+        let malformed = || LayoutError::Malformed {
+            item: item.to_owned(),
         };
+        let (name, range) = item.split_once('=').ok_or_else(malformed)?;
+        let name = name.trim();
+        let key = layout_key(task, name)?;
         let parts: Vec<&str> = range.split(':').map(str::trim).collect();
         let [start, stop, count] = parts.as_slice() else {
-            return Err(format!("`{item}`: expected KEY=START:STOP:COUNT"));
+            return Err(malformed());
         };
         let number = |s: &str| {
             s.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("`{item}`: `{s}` is not a finite number"))
+                .ok_or_else(|| LayoutError::NotFinite {
+                    item: item.to_owned(),
+                    value: s.to_owned(),
+                })
         };
         let (start, stop) = (number(start)?, number(stop)?);
         let count: usize =
-            count.parse().ok().filter(|&c| c >= 1).ok_or_else(|| {
-                format!("`{item}`: the count `{count}` must be a whole number >= 1")
-            })?;
+            count
+                .parse()
+                .ok()
+                .filter(|&c| c >= 1)
+                .ok_or_else(|| LayoutError::BadCount {
+                    item: item.to_owned(),
+                    count: (*count).to_owned(),
+                })?;
         let values = (0..count)
             .map(|k| {
                 if count == 1 {
@@ -103,7 +153,9 @@ pub fn parse_grid(task: &Task, text: &str) -> Result<Vec<LayoutAxis>, String> {
             })
             .collect();
         if axes.iter().any(|a| a.key == key) {
-            return Err(format!("`{name}` is given twice"));
+            return Err(LayoutError::Repeated {
+                key: name.to_owned(),
+            });
         }
         axes.push(LayoutAxis {
             name: name.to_owned(),
@@ -112,16 +164,47 @@ pub fn parse_grid(task: &Task, text: &str) -> Result<Vec<LayoutAxis>, String> {
         });
     }
     if axes.is_empty() {
-        return Err("the grid is empty: give at least one KEY=START:STOP:COUNT".into());
+        return Err(LayoutError::Empty);
     }
     let candidates = axes
         .iter()
         .try_fold(1usize, |n, a| n.checked_mul(a.values.len()));
     match candidates {
         Some(n) if n <= MAX_CANDIDATES => Ok(axes),
-        _ => Err(format!(
-            "the grid has more than {MAX_CANDIDATES} candidates; use fewer values"
-        )),
+        _ => Err(LayoutError::TooManyCandidates {
+            max: MAX_CANDIDATES,
+        }),
+    }
+}
+
+/// The coordinate a key names: `h`, `b`, or `ARM.x`, `ARM.y`, `ARM.yaw_deg` of an arm of `task`.
+fn layout_key(task: &Task, name: &str) -> Result<LayoutKey, LayoutError> {
+    match name {
+        "h" => return Ok(LayoutKey::H),
+        "b" => return Ok(LayoutKey::B),
+        _ => {}
+    }
+    let (arm, coordinate) = name
+        .rsplit_once('.')
+        .ok_or_else(|| LayoutError::UnknownKey {
+            key: name.to_owned(),
+        })?;
+    let index = task
+        .arms
+        .iter()
+        .position(|a| a.name == arm)
+        .ok_or_else(|| LayoutError::UnknownArm {
+            key: name.to_owned(),
+            arm: arm.to_owned(),
+        })?;
+    match coordinate {
+        "x" => Ok(LayoutKey::X(index)),
+        "y" => Ok(LayoutKey::Y(index)),
+        "yaw_deg" => Ok(LayoutKey::YawDeg(index)),
+        other => Err(LayoutError::UnknownCoordinate {
+            key: name.to_owned(),
+            coordinate: other.to_owned(),
+        }),
     }
 }
 
@@ -304,4 +387,71 @@ pub fn pose_table(pose: &Isometry3<f64>) -> toml::Table {
         ),
     );
     table
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests fail loudly on purpose
+
+    use super::*;
+
+    #[test]
+    fn grid_mistakes_name_the_item_at_fault() {
+        let task = Task::paper_example().unwrap();
+        let axes = parse_grid(&task, "h=3:4:3, R2.yaw_deg=170:190:2").unwrap();
+        assert_eq!(candidate_count(&axes), 6);
+        assert_eq!(axes[1].key, LayoutKey::YawDeg(1));
+        assert_eq!(candidate(&axes, 5), [4.0, 190.0]);
+        for (grid, expected) in [
+            ("", LayoutError::Empty),
+            (
+                "h=3:4",
+                LayoutError::Malformed {
+                    item: "h=3:4".into(),
+                },
+            ),
+            ("q=1:2:3", LayoutError::UnknownKey { key: "q".into() }),
+            (
+                "R9.x=1:2:3",
+                LayoutError::UnknownArm {
+                    key: "R9.x".into(),
+                    arm: "R9".into(),
+                },
+            ),
+            (
+                "R2.z=1:2:3",
+                LayoutError::UnknownCoordinate {
+                    key: "R2.z".into(),
+                    coordinate: "z".into(),
+                },
+            ),
+            (
+                "h=3:nan:2",
+                LayoutError::NotFinite {
+                    item: "h=3:nan:2".into(),
+                    value: "nan".into(),
+                },
+            ),
+            (
+                "h=3:4:0",
+                LayoutError::BadCount {
+                    item: "h=3:4:0".into(),
+                    count: "0".into(),
+                },
+            ),
+            ("h=3:4:2,h=1:2:2", LayoutError::Repeated { key: "h".into() }),
+            (
+                "h=3:4:1000,b=0:1:1000",
+                LayoutError::TooManyCandidates {
+                    max: MAX_CANDIDATES,
+                },
+            ),
+        ] {
+            assert_eq!(parse_grid(&task, grid).unwrap_err(), expected, "{grid}");
+        }
+        assert_eq!(
+            parse_grid(&task, "R2.z=1:2:3").unwrap_err().to_string(),
+            "`R2.z`: unknown coordinate `z` (expected x, y or yaw_deg)"
+        );
+    }
 }

@@ -183,7 +183,9 @@ fn generate_ring(
     out: Option<&Path>,
 ) -> anyhow::Result<()> {
     use coop::generate::{RING_ROBOT, check_ring, relative_path, ring_task_with_robot};
-    check_ring(arms, radius).map_err(anyhow::Error::msg)?;
+    // The library names the parameter (`arms = 1: ...`), the command its option (`--arms 1: ...`).
+    check_ring(arms, radius)
+        .map_err(|e| anyhow::anyhow!("--{}", e.to_string().replacen(" = ", " ", 1)))?;
     let out_dir = match out.map(|f| f.parent().unwrap_or(Path::new(""))) {
         Some(dir) if !dir.as_os_str().is_empty() => {
             std::fs::create_dir_all(dir)

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 /// The error enums and the files that define them.
-const ENUMS: [(&str, &str); 9] = [
+const ENUMS: [(&str, &str); 12] = [
     ("NotRigid", "crates/se3/src/matrix.rs"),
     ("RobotFileErrorKind", "crates/kinematics/src/load.rs"),
     ("ModelError", "crates/kinematics/src/model.rs"),
@@ -15,7 +15,10 @@ const ENUMS: [(&str, &str); 9] = [
     ("IkError", "crates/kinematics/src/ik/mod.rs"),
     ("GraspError", "crates/grasp/src/lib.rs"),
     ("PlanError", "crates/planner/src/lib.rs"),
+    ("FieldError", "crates/kinematics/src/fields.rs"),
     ("TaskErrorKind", "crates/coop/src/task/error.rs"),
+    ("GenerateError", "crates/coop/src/generate.rs"),
+    ("LayoutError", "crates/coop/src/layout.rs"),
 ];
 
 /// The variant names of `pub enum name { .. }` in `source`: identifiers that start a line at the
