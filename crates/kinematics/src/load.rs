@@ -342,6 +342,39 @@ fn one_of(
     Ok(Some(fields::finite(&read.field, read.value)?))
 }
 
+/// An angle given in radians (`name`) or degrees (`name_deg`): a finite radian value beyond a
+/// full turn is refused as degrees typed into the radian field, as in task files.
+fn angle_of(
+    at: &str,
+    name: &str,
+    radians: Option<f64>,
+    degrees: Option<f64>,
+) -> Result<Option<f64>, RobotFileErrorKind> {
+    let value = one_of(at, name, radians, degrees, 1.0)?;
+    if let (Some(v), Some(_)) = (value, radians)
+        && v.is_finite()
+    {
+        fields::within_a_turn(&format!("{at}.{name}"), name, v)?;
+    }
+    Ok(value)
+}
+
+/// A position limit: an angle of a revolute joint ([`angle_of`]), a length (times `scale`) of a
+/// prismatic one.
+fn position_limit_of(
+    at: &str,
+    name: &str,
+    plain: Option<f64>,
+    degrees: Option<f64>,
+    kind: JointKind,
+    scale: f64,
+) -> Result<Option<f64>, RobotFileErrorKind> {
+    match kind {
+        JointKind::Revolute => angle_of(at, name, plain, degrees),
+        JointKind::Prismatic => one_of(at, name, plain, degrees, scale),
+    }
+}
+
 fn is_limit(name: &str) -> bool {
     matches!(name, "lower" | "upper")
 }
@@ -369,6 +402,11 @@ impl PoseSection {
             t[i] = fields::finite(&format!("{at}.xyz[{i}]"), v * length_scale)?;
         }
         let rpy = fields::rpy(at, self.rpy.map(|a| a.0), self.rpy_deg.map(|a| a.0))?;
+        if let Some(read) = rpy.as_ref().filter(|_| self.rpy.is_some()) {
+            for (i, &angle) in read.value.iter().enumerate() {
+                fields::within_a_turn(&format!("{at}.rpy[{i}]"), "rpy", angle)?;
+            }
+        }
         let [roll, pitch, yaw] = rpy.map_or([0.0; 3], |r| r.value);
         Ok(Isometry3::from_parts(
             Translation3::new(t[0], t[1], t[2]),
@@ -430,13 +468,15 @@ impl DhFile {
                     message: "a prismatic joint's limits are lengths: use lower/upper/velocity/acceleration, not *_deg".into(),
                 });
             }
-            let alpha = one_of(&at, "alpha", j.alpha, j.alpha_deg, 1.0)?
+            let alpha = angle_of(&at, "alpha", j.alpha, j.alpha_deg)?
                 .ok_or_else(|| missing(&at, "alpha"))?;
-            let theta = one_of(&at, "theta", j.theta, j.theta_deg, 1.0)?.unwrap_or(0.0);
+            let theta = angle_of(&at, "theta", j.theta, j.theta_deg)?.unwrap_or(0.0);
             let a = finite(format!("{at}.a"), j.a * length_scale)?;
             let d = finite(format!("{at}.d"), j.d * length_scale)?;
-            let lower = one_of(&at, "lower", j.lower, j.lower_deg, position_scale)?;
-            let upper = one_of(&at, "upper", j.upper, j.upper_deg, position_scale)?;
+            let lower =
+                position_limit_of(&at, "lower", j.lower, j.lower_deg, kind, position_scale)?;
+            let upper =
+                position_limit_of(&at, "upper", j.upper, j.upper_deg, kind, position_scale)?;
             let velocity = one_of(&at, "velocity", j.velocity, j.velocity_deg, position_scale)?;
             let acceleration = one_of(
                 &at,
