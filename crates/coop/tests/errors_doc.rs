@@ -6,12 +6,13 @@
 use std::path::Path;
 
 /// The error enums and the files that define them.
-const ENUMS: [(&str, &str); 9] = [
+const ENUMS: [(&str, &str); 10] = [
     ("NotRigid", "crates/se3/src/matrix.rs"),
     ("RobotFileErrorKind", "crates/kinematics/src/load.rs"),
     ("ModelError", "crates/kinematics/src/model.rs"),
     ("JointVectorError", "crates/kinematics/src/fk.rs"),
     ("StepError", "crates/kinematics/src/step.rs"),
+    ("Singular", "crates/kinematics/src/linalg/singular.rs"),
     ("IkError", "crates/kinematics/src/ik/mod.rs"),
     ("GraspError", "crates/grasp/src/lib.rs"),
     ("PlanError", "crates/planner/src/lib.rs"),

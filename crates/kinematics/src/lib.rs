@@ -9,6 +9,18 @@
 //! The split follows Pinocchio: an immutable [`ArmModel`] and an [`ArmWorkspace`] made from it
 //! that holds every buffer, so FK, Jacobians and the differential step allocate nothing.
 //!
+//! # Layers
+//!
+//! Each file imports only from the layers above it in this table (and none imports another of
+//! its own layer in a circle):
+//!
+//! | layer | files | what they hold |
+//! |---|---|---|
+//! | kernels | `linalg/` ([`linalg`]) | the small dense solves and factorisations, sines and cosines |
+//! | model | `joint.rs`, `dh.rs`, `link.rs`, `wrist.rs`, `model.rs`, `builder.rs` | joints, DH tables, the hot-loop link transforms, the spherical wrist's geometry, the immutable [`ArmModel`] and its [`ArmModelBuilder`] |
+//! | algorithms | `workspace.rs`, `fk.rs`, `jacobian.rs`, `conditioning.rs`, `step.rs`, `ik/` | [`ArmWorkspace`]; forward kinematics, Jacobians, conditioning, the eq. (20) step, inverse kinematics: one `impl ArmModel` block per concern |
+//! | loaders | `from_dh.rs`, `urdf.rs`, `load.rs`, `robot_file.rs`, `robots.rs` | DH tables and URDF chains to models, robot files, the sample arms |
+//!
 //! ```
 //! use approx::assert_relative_eq;
 //! use coop_kinematics::{ArmWorkspace, Frame};
@@ -24,42 +36,39 @@
 
 #![deny(missing_docs)]
 
+mod builder;
+mod conditioning;
 mod dh;
 mod exact_array;
 mod fk;
+mod from_dh;
 pub mod ik;
+mod jacobian;
+mod joint;
+pub mod linalg;
+mod link;
 mod load;
 mod model;
+mod robot_file;
 pub mod robots;
 mod step;
 mod urdf;
+mod workspace;
+mod wrist;
 
+pub use builder::ArmModelBuilder;
+pub use conditioning::Conditioning;
 pub use dh::{DhConvention, DhJoint, DhTable};
 pub use exact_array::ExactArray;
-pub use fk::{ArmWorkspace, Conditioning, Frame, JointVectorError};
+pub use fk::JointVectorError;
+pub use jacobian::Frame;
+pub use joint::{Joint, JointKind, JointLimits};
+pub use linalg::{Singular, solve6, solve6_spherical_wrist};
 pub use load::{
     ChainSelection, MAX_CHAIN_JOINTS, MAX_ROBOT_FILE_BYTES, MAX_URDF_ELEMENTS, RobotFileError,
-    RobotFileErrorKind, clip_long_lines, dh_table_from_toml, load_robot,
+    RobotFileErrorKind, clip_long_lines, dh_table_from_toml,
 };
-pub use model::{
-    ArmModel, ArmModelBuilder, Joint, JointKind, JointLimits, ModelError, ModelSource,
-};
-pub use step::{Singular, StepError, solve6, solve6_spherical_wrist};
-
-/// Builds the arm model of a chain of a URDF text (`<string>` in error messages).
-pub fn arm_from_urdf_str(text: &str, chain: &ChainSelection) -> Result<ArmModel, RobotFileError> {
-    urdf::arm_from_urdf(text, chain).map_err(|kind| RobotFileError {
-        path: "<string>".into(),
-        kind,
-    })
-}
-
-/// Builds the arm model of a DH TOML text (`<string>` in error messages).
-pub fn arm_from_dh_toml_str(text: &str) -> Result<ArmModel, RobotFileError> {
-    dh_table_from_toml(text)
-        .and_then(|t| t.to_model().map_err(Into::into))
-        .map_err(|kind| RobotFileError {
-            path: "<string>".into(),
-            kind,
-        })
-}
+pub use model::{ArmModel, ModelError, ModelSource};
+pub use robot_file::{arm_from_dh_toml_str, arm_from_urdf_str, load_robot};
+pub use step::StepError;
+pub use workspace::ArmWorkspace;

@@ -1,17 +1,19 @@
-//! Robot files: DH tables in TOML (`robots/*.toml`) and URDF chains (`robots/*.urdf`).
+//! Robot files: their errors and size limits, and DH tables in TOML (`robots/*.toml`); URDF
+//! chains are read by `urdf.rs`, and a file is dispatched by its extension in `robot_file.rs`.
 //!
 //! Robot formats live here rather than in the umbrella crate so that `coop-kinematics` alone can
 //! load a robot (see `docs/architecture.md`).
 
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
 use crate::dh::{DhConvention, DhJoint, DhTable};
 use crate::exact_array::ExactArray;
-use crate::model::{ArmModel, JointKind, JointLimits, ModelError};
+use crate::joint::{JointKind, JointLimits};
+use crate::model::ModelError;
 
 /// A robot file that cannot be loaded: the file, and what is wrong where.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -47,12 +49,13 @@ pub enum RobotFileErrorKind {
     /// The chain is not a valid model.
     #[error(transparent)]
     Model(#[from] ModelError),
-    /// A URDF joint refers to a link the file does not define, or `--base`/`--tip` names one.
+    /// A URDF joint refers to a link the file does not define, or the chain selection
+    /// ([`ChainSelection`]: `base_link`, `tip_link`) names one.
     #[error("no link named `{link}`{}", context_suffix(.context))]
     UnknownLink {
         /// The missing link.
         link: String,
-        /// Who refers to it (a joint, or the command line).
+        /// Who refers to it (a joint, or the chain selection).
         context: String,
     },
     /// The tip link is not below the base link.
@@ -64,13 +67,19 @@ pub enum RobotFileErrorKind {
         tip: String,
     },
     /// The URDF tree has several roots and no base link was named.
-    #[error("the URDF has several root links ({}); name the base link", name_list(.roots))]
+    #[error(
+        "the URDF has several root links ({}); name the base link (`base_link`)",
+        name_list(.roots)
+    )]
     SeveralRoots {
         /// Root links.
         roots: Vec<String>,
     },
     /// The URDF tree has several leaves below the base and no tip link was named.
-    #[error("the URDF has several leaf links ({}); name the tip link (--tip)", name_list(.leaves))]
+    #[error(
+        "the URDF has several leaf links ({}); name the tip link (`tip_link`)",
+        name_list(.leaves)
+    )]
     SeveralLeaves {
         /// Leaf links.
         leaves: Vec<String>,
@@ -93,7 +102,7 @@ pub enum RobotFileErrorKind {
         /// Its type.
         kind: String,
     },
-    /// `--base`/`--tip` given for a file that is not a URDF.
+    /// A base or tip link ([`ChainSelection`]) given for a file that is not a URDF.
     #[error("base and tip links apply to URDF files only")]
     ChainSelectionNotApplicable,
     /// The file, or the chain in it, is larger than coop reads: [`MAX_ROBOT_FILE_BYTES`],
@@ -180,61 +189,6 @@ pub struct ChainSelection {
     pub base_link: Option<String>,
     /// Tip link name.
     pub tip_link: Option<String>,
-}
-
-/// Loads a robot file: a DH table (`.toml`) or a URDF chain (`.urdf`).
-///
-/// ```
-/// let model = coop_kinematics::load_robot(
-///     concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/rx90l.urdf").as_ref(),
-///     &Default::default(),
-/// ).unwrap();
-/// assert_eq!(model.dof(), 6);
-/// ```
-pub fn load_robot(path: &Path, chain: &ChainSelection) -> Result<ArmModel, RobotFileError> {
-    let error = |kind| RobotFileError {
-        path: path.to_owned(),
-        kind,
-    };
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let text = read_limited(path, MAX_ROBOT_FILE_BYTES).map_err(error)?;
-    match extension.as_deref() {
-        Some("toml") => {
-            if chain.base_link.is_some() || chain.tip_link.is_some() {
-                return Err(error(RobotFileErrorKind::ChainSelectionNotApplicable));
-            }
-            dh_table_from_toml(&text)
-                .and_then(|t| t.to_model().map_err(Into::into))
-                .map_err(error)
-        }
-        Some("urdf") => crate::urdf::arm_from_urdf(&text, chain).map_err(error),
-        _ => Err(error(RobotFileErrorKind::UnknownFormat)),
-    }
-}
-
-/// Reads at most `limit` bytes of UTF-8 text: a larger file (or an endless one such as
-/// `/dev/zero`) is refused after `limit + 1` bytes, never read whole.
-fn read_limited(path: &Path, limit: usize) -> Result<String, RobotFileErrorKind> {
-    use std::io::Read;
-    let io = |e: std::io::Error| RobotFileErrorKind::Io(e.to_string());
-    let file = std::fs::File::open(path).map_err(io)?;
-    if let Ok(meta) = file.metadata()
-        && meta.is_file()
-        && meta.len() > limit as u64
-    {
-        return Err(too_large_file(Some(meta.len())));
-    }
-    let mut text = String::new();
-    file.take(limit as u64 + 1)
-        .read_to_string(&mut text)
-        .map_err(io)?;
-    if text.len() > limit {
-        return Err(too_large_file(None));
-    }
-    Ok(text)
 }
 
 /// Reads a DH table from the text of a robot TOML file (format in `docs/robots.md`).
@@ -433,80 +387,12 @@ impl DhFile {
                 message: "a robot needs at least one [[joints]] entry".into(),
             });
         }
-        let mut joints = Vec::with_capacity(self.joints.len());
-        for (i, j) in self.joints.iter().enumerate() {
-            let at = format!("joints[{i}]");
-            let kind = match j.kind {
-                KindField::Revolute => JointKind::Revolute,
-                KindField::Prismatic => JointKind::Prismatic,
-            };
-            // Position limits of a prismatic joint are lengths; of a revolute joint, angles.
-            let (position_scale, unit) = if kind == JointKind::Prismatic {
-                (length_scale, "m")
-            } else {
-                (1.0, "rad")
-            };
-            if kind == JointKind::Prismatic
-                && [j.lower_deg, j.upper_deg, j.velocity_deg, j.acceleration_deg]
-                    .iter()
-                    .any(Option::is_some)
-            {
-                return Err(RobotFileErrorKind::Field {
-                    field: at,
-                    message: "a prismatic joint's limits are lengths: use lower/upper/velocity/acceleration, not *_deg".into(),
-                });
-            }
-            let alpha = one_of(&at, "alpha", j.alpha, j.alpha_deg, 1.0)?
-                .ok_or_else(|| missing(&at, "alpha"))?;
-            let theta = one_of(&at, "theta", j.theta, j.theta_deg, 1.0)?.unwrap_or(0.0);
-            let a = finite(format!("{at}.a"), j.a * length_scale)?;
-            let d = finite(format!("{at}.d"), j.d * length_scale)?;
-            let lower = one_of(&at, "lower", j.lower, j.lower_deg, position_scale)?;
-            let upper = one_of(&at, "upper", j.upper, j.upper_deg, position_scale)?;
-            let velocity = one_of(&at, "velocity", j.velocity, j.velocity_deg, position_scale)?;
-            let acceleration = one_of(
-                &at,
-                "acceleration",
-                j.acceleration,
-                j.acceleration_deg,
-                position_scale,
-            )?;
-            let limits = JointLimits {
-                lower: lower.unwrap_or(f64::NEG_INFINITY),
-                upper: upper.unwrap_or(f64::INFINITY),
-                velocity,
-                acceleration,
-            };
-            if limits.lower > limits.upper {
-                return Err(RobotFileErrorKind::Field {
-                    field: format!("{at}.lower"),
-                    message: format!(
-                        "lower limit {:.6} {unit} is above upper limit {:.6} {unit}",
-                        limits.lower, limits.upper
-                    ),
-                });
-            }
-            for (name, value) in [("velocity", velocity), ("acceleration", acceleration)] {
-                if let Some(v) = value.filter(|v| *v <= 0.0) {
-                    return Err(RobotFileErrorKind::Field {
-                        field: format!("{at}.{name}"),
-                        message: format!(
-                            "{v:.6} {unit}/s{} must be positive",
-                            if name == "velocity" { "" } else { "^2" }
-                        ),
-                    });
-                }
-            }
-            joints.push(DhJoint {
-                name: j.name.clone().unwrap_or_else(|| format!("joint_{}", i + 1)),
-                kind,
-                a,
-                alpha,
-                d,
-                theta,
-                limits,
-            });
-        }
+        let joints = self
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| joint_row(i, j, length_scale))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(DhTable {
             name: self.robot.name,
             convention,
@@ -516,6 +402,81 @@ impl DhFile {
             source: self.robot.source,
         })
     }
+}
+
+/// Row `i` of the `[[joints]]` table, lengths scaled by `length_scale` (to metres).
+fn joint_row(i: usize, j: &JointSection, length_scale: f64) -> Result<DhJoint, RobotFileErrorKind> {
+    let at = format!("joints[{i}]");
+    let kind = match j.kind {
+        KindField::Revolute => JointKind::Revolute,
+        KindField::Prismatic => JointKind::Prismatic,
+    };
+    // Position limits of a prismatic joint are lengths; of a revolute joint, angles.
+    let (position_scale, unit) = if kind == JointKind::Prismatic {
+        (length_scale, "m")
+    } else {
+        (1.0, "rad")
+    };
+    if kind == JointKind::Prismatic
+        && [j.lower_deg, j.upper_deg, j.velocity_deg, j.acceleration_deg]
+            .iter()
+            .any(Option::is_some)
+    {
+        return Err(RobotFileErrorKind::Field {
+            field: at,
+            message: "a prismatic joint's limits are lengths: use lower/upper/velocity/acceleration, not *_deg".into(),
+        });
+    }
+    let alpha =
+        one_of(&at, "alpha", j.alpha, j.alpha_deg, 1.0)?.ok_or_else(|| missing(&at, "alpha"))?;
+    let theta = one_of(&at, "theta", j.theta, j.theta_deg, 1.0)?.unwrap_or(0.0);
+    let a = finite(format!("{at}.a"), j.a * length_scale)?;
+    let d = finite(format!("{at}.d"), j.d * length_scale)?;
+    let lower = one_of(&at, "lower", j.lower, j.lower_deg, position_scale)?;
+    let upper = one_of(&at, "upper", j.upper, j.upper_deg, position_scale)?;
+    let velocity = one_of(&at, "velocity", j.velocity, j.velocity_deg, position_scale)?;
+    let acceleration = one_of(
+        &at,
+        "acceleration",
+        j.acceleration,
+        j.acceleration_deg,
+        position_scale,
+    )?;
+    let limits = JointLimits {
+        lower: lower.unwrap_or(f64::NEG_INFINITY),
+        upper: upper.unwrap_or(f64::INFINITY),
+        velocity,
+        acceleration,
+    };
+    if limits.lower > limits.upper {
+        return Err(RobotFileErrorKind::Field {
+            field: format!("{at}.lower"),
+            message: format!(
+                "lower limit {:.6} {unit} is above upper limit {:.6} {unit}",
+                limits.lower, limits.upper
+            ),
+        });
+    }
+    for (name, value) in [("velocity", velocity), ("acceleration", acceleration)] {
+        if let Some(v) = value.filter(|v| *v <= 0.0) {
+            return Err(RobotFileErrorKind::Field {
+                field: format!("{at}.{name}"),
+                message: format!(
+                    "{v:.6} {unit}/s{} must be positive",
+                    if name == "velocity" { "" } else { "^2" }
+                ),
+            });
+        }
+    }
+    Ok(DhJoint {
+        name: j.name.clone().unwrap_or_else(|| format!("joint_{}", i + 1)),
+        kind,
+        a,
+        alpha,
+        d,
+        theta,
+        limits,
+    })
 }
 
 fn missing(at: &str, name: &str) -> RobotFileErrorKind {

@@ -5,11 +5,13 @@ use std::collections::{HashMap, HashSet};
 use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
+use crate::builder::ArmModelBuilder;
+use crate::joint::{JointKind, JointLimits};
 use crate::load::{
     ChainSelection, MAX_CHAIN_JOINTS, MAX_ROBOT_FILE_BYTES, MAX_URDF_ELEMENTS, RobotFileErrorKind,
     clip_long_lines, finite_vector, too_large_file,
 };
-use crate::model::{ArmModel, JointKind, JointLimits, ModelSource};
+use crate::model::{ArmModel, ModelSource};
 
 /// The rotation taking `+z` to the unit vector `axis`: joint frames are turned so that every joint
 /// moves about or along its own z (see [`crate::Joint`]).
@@ -37,6 +39,30 @@ pub(crate) fn arm_from_urdf(
     text: &str,
     chain: &ChainSelection,
 ) -> Result<ArmModel, RobotFileErrorKind> {
+    check_text(text)?;
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
+    let tree = Tree::of(&robot)?;
+    let base = tree.base(chain)?;
+    let (tip, path) = tree.tip_and_path(base, chain)?;
+    if path.len() > MAX_CHAIN_JOINTS {
+        return Err(RobotFileErrorKind::TooLarge {
+            what: format!(
+                "the chain from `{base}` to `{tip}` has {} joints",
+                path.len()
+            ),
+            limit: format!("{MAX_CHAIN_JOINTS} joints in one arm"),
+        });
+    }
+    let builder = ArmModel::builder(&robot.name).source(ModelSource::Urdf {
+        base_link: base.to_owned(),
+        tip_link: tip,
+    });
+    chain_model(builder, &path)
+}
+
+/// The limits a URDF text must stay within before it is parsed.
+fn check_text(text: &str) -> Result<(), RobotFileErrorKind> {
     if text.len() > MAX_ROBOT_FILE_BYTES {
         return Err(too_large_file(Some(text.len() as u64)));
     }
@@ -61,76 +87,103 @@ pub(crate) fn arm_from_urdf(
             limit: format!("{MAX_URDF_ELEMENTS} links and joints together"),
         });
     }
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
-    let links: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
-    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
-    let mut is_parent: HashSet<&str> = HashSet::new();
-    for joint in &robot.joints {
-        for link in [&joint.parent.link, &joint.child.link] {
-            if !links.contains(link.as_str()) {
-                return Err(RobotFileErrorKind::UnknownLink {
-                    link: link.clone(),
-                    context: format!("joint `{}`", joint.name),
+    Ok(())
+}
+
+/// The URDF's links and joints as a tree: each link's parent joint, and which links are parents.
+struct Tree<'r> {
+    robot: &'r urdf_rs::Robot,
+    links: HashSet<&'r str>,
+    parent_joint: HashMap<&'r str, &'r urdf_rs::Joint>,
+    is_parent: HashSet<&'r str>,
+}
+
+impl<'r> Tree<'r> {
+    /// The tree of `robot`, or the first joint that names an unknown link or closes a loop.
+    fn of(robot: &'r urdf_rs::Robot) -> Result<Self, RobotFileErrorKind> {
+        let links: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+        let mut is_parent: HashSet<&str> = HashSet::new();
+        for joint in &robot.joints {
+            for link in [&joint.parent.link, &joint.child.link] {
+                if !links.contains(link.as_str()) {
+                    return Err(RobotFileErrorKind::UnknownLink {
+                        link: link.clone(),
+                        context: format!("joint `{}`", joint.name),
+                    });
+                }
+            }
+            if parent_joint
+                .insert(joint.child.link.as_str(), joint)
+                .is_some()
+                || joint.child.link == joint.parent.link
+            {
+                return Err(RobotFileErrorKind::JointLoop {
+                    link: joint.child.link.clone(),
                 });
             }
+            is_parent.insert(joint.parent.link.as_str());
         }
-        if parent_joint
-            .insert(joint.child.link.as_str(), joint)
-            .is_some()
-            || joint.child.link == joint.parent.link
-        {
-            return Err(RobotFileErrorKind::JointLoop {
-                link: joint.child.link.clone(),
-            });
-        }
-        is_parent.insert(joint.parent.link.as_str());
+        Ok(Self {
+            robot,
+            links,
+            parent_joint,
+            is_parent,
+        })
     }
 
-    let mut roots: Vec<&str> = robot
-        .links
-        .iter()
-        .map(|l| l.name.as_str())
-        .filter(|l| !parent_joint.contains_key(l))
-        .collect();
-    let base = match &chain.base_link {
-        Some(base) if links.contains(base.as_str()) => base.as_str(),
-        Some(base) => {
-            return Err(RobotFileErrorKind::UnknownLink {
-                link: base.clone(),
-                context: "the base link selection".into(),
-            });
+    /// The base link: the one `chain` names, else the single root.
+    fn base(&self, chain: &ChainSelection) -> Result<&'r str, RobotFileErrorKind> {
+        let robot = self.robot;
+        let mut roots: Vec<&str> = robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|l| !self.parent_joint.contains_key(l))
+            .collect();
+        match &chain.base_link {
+            Some(base) => match self.links.get(base.as_str()) {
+                Some(&base) => Ok(base),
+                None => Err(RobotFileErrorKind::UnknownLink {
+                    link: base.clone(),
+                    context: "the base link selection".into(),
+                }),
+            },
+            None => match roots.len() {
+                1 => Ok(roots[0]),
+                0 => {
+                    // every link has a parent joint: the joints form a loop.
+                    let link = robot
+                        .links
+                        .first()
+                        .map(|l| l.name.clone())
+                        .unwrap_or_default();
+                    Err(RobotFileErrorKind::JointLoop { link })
+                }
+                _ => {
+                    roots.sort_unstable();
+                    Err(RobotFileErrorKind::SeveralRoots {
+                        roots: roots.iter().map(|s| s.to_string()).collect(),
+                    })
+                }
+            },
         }
-        None => match roots.len() {
-            1 => roots[0],
-            0 => {
-                // every link has a parent joint: the joints form a loop.
-                let link = robot
-                    .links
-                    .first()
-                    .map(|l| l.name.clone())
-                    .unwrap_or_default();
-                return Err(RobotFileErrorKind::JointLoop { link });
-            }
-            _ => {
-                roots.sort_unstable();
-                return Err(RobotFileErrorKind::SeveralRoots {
-                    roots: roots.iter().map(|s| s.to_string()).collect(),
-                });
-            }
-        },
-    };
+    }
 
-    // Walk up from a link to the base; None when the root is reached first.
-    let path_to_base = |tip: &str| -> Result<Option<Vec<&urdf_rs::Joint>>, RobotFileErrorKind> {
+    /// The joints from `base` down to `tip`; `None` when the root is reached first.
+    fn path_to_base(
+        &self,
+        base: &str,
+        tip: &'r str,
+    ) -> Result<Option<Vec<&'r urdf_rs::Joint>>, RobotFileErrorKind> {
         let mut path = Vec::new();
         let mut link = tip;
         while link != base {
-            let Some(joint) = parent_joint.get(link) else {
+            let Some(joint) = self.parent_joint.get(link) else {
                 return Ok(None);
             };
             path.push(*joint);
-            if path.len() > robot.joints.len() {
+            if path.len() > self.robot.joints.len() {
                 return Err(RobotFileErrorKind::JointLoop {
                     link: link.to_owned(),
                 });
@@ -139,70 +192,66 @@ pub(crate) fn arm_from_urdf(
         }
         path.reverse();
         Ok(Some(path))
-    };
-
-    let (tip, path) = match &chain.tip_link {
-        Some(tip) if links.contains(tip.as_str()) => match path_to_base(tip)? {
-            Some(path) => (tip.clone(), path),
-            None => {
-                return Err(RobotFileErrorKind::NotConnected {
-                    base: base.to_owned(),
-                    tip: tip.clone(),
-                });
-            }
-        },
-        Some(tip) => {
-            return Err(RobotFileErrorKind::UnknownLink {
-                link: tip.clone(),
-                context: "the tip link selection".into(),
-            });
-        }
-        None => {
-            let mut leaves = Vec::new();
-            for link in robot
-                .links
-                .iter()
-                .map(|l| l.name.as_str())
-                .filter(|l| !is_parent.contains(l))
-            {
-                if let Some(path) = path_to_base(link)? {
-                    leaves.push((link, path));
-                }
-            }
-            match leaves.len() {
-                1 => {
-                    let (link, path) = leaves.remove(0);
-                    (link.to_owned(), path)
-                }
-                0 => {
-                    return Err(RobotFileErrorKind::NotConnected {
-                        base: base.to_owned(),
-                        tip: "(any leaf)".into(),
-                    });
-                }
-                _ => {
-                    let mut names: Vec<String> =
-                        leaves.iter().map(|(l, _)| l.to_string()).collect();
-                    names.sort_unstable();
-                    return Err(RobotFileErrorKind::SeveralLeaves { leaves: names });
-                }
-            }
-        }
-    };
-
-    if path.len() > MAX_CHAIN_JOINTS {
-        return Err(RobotFileErrorKind::TooLarge {
-            what: format!(
-                "the chain from `{base}` to `{tip}` has {} joints",
-                path.len()
-            ),
-            limit: format!("{MAX_CHAIN_JOINTS} joints in one arm"),
-        });
     }
-    let mut builder = ArmModel::builder(&robot.name).source(ModelSource::Urdf {
-        base_link: base.to_owned(),
-        tip_link: tip,
-    });
+
+    /// The tip link (the one `chain` names, else the single leaf below `base`) and the joints
+    /// from `base` to it.
+    fn tip_and_path(
+        &self,
+        base: &str,
+        chain: &ChainSelection,
+    ) -> Result<(String, Vec<&'r urdf_rs::Joint>), RobotFileErrorKind> {
+        if let Some(tip) = &chain.tip_link {
+            let Some(&tip) = self.links.get(tip.as_str()) else {
+                return Err(RobotFileErrorKind::UnknownLink {
+                    link: tip.clone(),
+                    context: "the tip link selection".into(),
+                });
+            };
+            return match self.path_to_base(base, tip)? {
+                Some(path) => Ok((tip.to_owned(), path)),
+                None => Err(RobotFileErrorKind::NotConnected {
+                    base: base.to_owned(),
+                    tip: tip.to_owned(),
+                }),
+            };
+        }
+        let mut leaves = Vec::new();
+        for link in self
+            .robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|l| !self.is_parent.contains(l))
+        {
+            if let Some(path) = self.path_to_base(base, link)? {
+                leaves.push((link, path));
+            }
+        }
+        match leaves.len() {
+            1 => {
+                let (link, path) = leaves.remove(0);
+                Ok((link.to_owned(), path))
+            }
+            0 => Err(RobotFileErrorKind::NotConnected {
+                base: base.to_owned(),
+                tip: "(any leaf)".into(),
+            }),
+            _ => {
+                let mut names: Vec<String> = leaves.iter().map(|(l, _)| l.to_string()).collect();
+                names.sort_unstable();
+                Err(RobotFileErrorKind::SeveralLeaves { leaves: names })
+            }
+        }
+    }
+}
+
+/// The model of the joints `path`, base to tip: fixed joints folded into the next moving
+/// joint's placement, each moving joint's frame turned so that it moves about its own z.
+fn chain_model(
+    mut builder: ArmModelBuilder,
+    path: &[&urdf_rs::Joint],
+) -> Result<ArmModel, RobotFileErrorKind> {
     // Transform from the last moving joint's (z-aligned) frame to the current link frame.
     let mut pending = Isometry3::identity();
     for joint in path {
@@ -236,33 +285,7 @@ pub(crate) fn arm_from_urdf(
             });
         }
         let align = z_to(&(axis / length));
-        let limit = &joint.limit;
-        let limits = JointLimits {
-            lower: if joint.joint_type == JointType::Continuous {
-                f64::NEG_INFINITY
-            } else {
-                limit.lower
-            },
-            upper: if joint.joint_type == JointType::Continuous {
-                f64::INFINITY
-            } else {
-                limit.upper
-            },
-            // urdf-rs reads an absent velocity as 0 and an absent acceleration as infinity.
-            velocity: (limit.velocity > 0.0 && limit.velocity.is_finite())
-                .then_some(limit.velocity),
-            acceleration: (limit.acceleration > 0.0 && limit.acceleration.is_finite())
-                .then_some(limit.acceleration),
-        };
-        if limits.lower > limits.upper {
-            return Err(RobotFileErrorKind::Field {
-                field: format!("joint `{}` limit", joint.name),
-                message: format!(
-                    "lower limit {} is above upper limit {}",
-                    limits.lower, limits.upper
-                ),
-            });
-        }
+        let limits = joint_limits(joint)?;
         let previous_from_joint =
             pending * parent_from_origin * Isometry3::from_parts(Translation3::identity(), align);
         builder = builder.joint(&joint.name, kind, previous_from_joint, limits);
@@ -270,4 +293,35 @@ pub(crate) fn arm_from_urdf(
         pending = Isometry3::from_parts(Translation3::identity(), align.inverse());
     }
     Ok(builder.flange(pending).build()?)
+}
+
+/// A moving joint's limits (a continuous joint has no position limits).
+fn joint_limits(joint: &urdf_rs::Joint) -> Result<JointLimits, RobotFileErrorKind> {
+    let limit = &joint.limit;
+    let limits = JointLimits {
+        lower: if joint.joint_type == JointType::Continuous {
+            f64::NEG_INFINITY
+        } else {
+            limit.lower
+        },
+        upper: if joint.joint_type == JointType::Continuous {
+            f64::INFINITY
+        } else {
+            limit.upper
+        },
+        // urdf-rs reads an absent velocity as 0 and an absent acceleration as infinity.
+        velocity: (limit.velocity > 0.0 && limit.velocity.is_finite()).then_some(limit.velocity),
+        acceleration: (limit.acceleration > 0.0 && limit.acceleration.is_finite())
+            .then_some(limit.acceleration),
+    };
+    if limits.lower > limits.upper {
+        return Err(RobotFileErrorKind::Field {
+            field: format!("joint `{}` limit", joint.name),
+            message: format!(
+                "lower limit {} is above upper limit {}",
+                limits.lower, limits.upper
+            ),
+        });
+    }
+    Ok(limits)
 }

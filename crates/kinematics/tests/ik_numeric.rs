@@ -162,6 +162,10 @@ fn differential_step_needs_six_joints() {
     let mut q = [0.1, 0.2, 0.3];
     assert_eq!(
         model.differential_step(&mut ws, &mut q, &Twist::zero()),
-        Err(StepError::NotSixJoints { dof: 3 })
+        Err(StepError::JointCount {
+            dof: 3,
+            min: 6,
+            max: 6
+        })
     );
 }

@@ -8,8 +8,9 @@
 mod common;
 
 use common::ODD_AXES_URDF;
+use coop_kinematics::linalg::JointBlock;
 use coop_kinematics::{
-    ArmModel, ArmWorkspace, ChainSelection, StepError, arm_from_urdf_str, robots, solve6,
+    ArmModel, ArmWorkspace, ChainSelection, Singular, StepError, arm_from_urdf_str, robots, solve6,
     solve6_spherical_wrist,
 };
 use coop_se3::{Isometry3, Twist, Vector3};
@@ -66,7 +67,7 @@ fn system(model: &ArmModel, q: &[f64]) -> (Matrix6<f64>, Vector3<f64>) {
     model.forward_kinematics(&mut ws, q).unwrap();
     (
         model.base_aligned_jacobian6(&ws).unwrap(),
-        model.wrist_to_tool(&ws).unwrap(),
+        model.wrist_to_tool(&ws).unwrap().unwrap(),
     )
 }
 
@@ -123,13 +124,17 @@ fn each_block_reports_its_singularity() {
     // Wrist straight (q5 = 0): axes 4 and 6 aligned, the wrist block is singular.
     let (j, r) = system(&model, &[0.1, 0.5, 1.2, 0.2, 0.0, -0.3]);
     let wrist = solve6_spherical_wrist(&j, &r, &b).unwrap_err();
-    assert_eq!(wrist.column, 3);
-    assert!(wrist.pivot < 1e-12, "{wrist:?}");
+    assert!(
+        matches!(wrist, Singular::WristBlock { block: JointBlock::Wrist, distance, .. } if distance < 1e-12),
+        "{wrist:?}"
+    );
     // Elbow stretched (q3 = 0 on the RX-90L) with the wrist bent: the arm block.
     let (j, r) = system(&model, &[0.1, 0.5, 0.0, 0.2, 0.8, -0.3]);
     let arm = solve6_spherical_wrist(&j, &r, &b).unwrap_err();
-    assert_eq!(arm.column, 0);
-    assert!(arm.scale > 0.1);
+    assert!(
+        matches!(arm, Singular::WristBlock { block: JointBlock::Arm, scale, .. } if scale > 0.1),
+        "{arm:?}"
+    );
     // A NaN anywhere the solve reads, or in the right-hand side, is an error, never a NaN.
     let (j, r) = system(&model, &[0.1, 0.5, 1.2, 0.2, 0.6, -0.3]);
     for row in 0..6 {
@@ -141,13 +146,16 @@ fn each_block_reports_its_singularity() {
             if column >= 3 && row < 3 {
                 assert_eq!(result, solve6_spherical_wrist(&j, &r, &b));
             } else {
-                assert!(result.is_err(), "NaN at ({row}, {column})");
+                assert_eq!(result, Err(Singular::NonFinite), "NaN at ({row}, {column})");
             }
         }
     }
     let mut nan_b = b;
     nan_b[4] = f64::NAN;
-    assert!(solve6_spherical_wrist(&j, &r, &nan_b).is_err());
+    assert_eq!(
+        solve6_spherical_wrist(&j, &r, &nan_b),
+        Err(Singular::NonFinite)
+    );
 }
 
 #[test]
@@ -172,7 +180,10 @@ fn the_differential_step_takes_the_block_solve_and_stays_exact() {
         let mut straight = [0.3, -0.4, 0.2, 1.0, 0.0, -1.1];
         assert!(matches!(
             model.differential_step(&mut ws, &mut straight, &xi),
-            Err(StepError::Singular(s)) if s.column == 3
+            Err(StepError::Singular(Singular::WristBlock {
+                block: JointBlock::Wrist,
+                ..
+            }))
         ));
     }
 }

@@ -2,6 +2,7 @@
 //! [`crate::plan`], public so that it can be measured on its own and driven from a controller.
 
 use arrayvec::ArrayVec;
+use coop_kinematics::linalg::HouseholderQr;
 use coop_kinematics::{
     ArmModel, ArmWorkspace, Singular, StepError, solve6, solve6_spherical_wrist,
 };
@@ -9,7 +10,6 @@ use coop_se3::{Isometry3, Matrix6, Twist, Vector3, Vector6, log_se3};
 use nalgebra::SVector;
 
 use crate::conditioning::{ConditioningCounts, SigmaMonitor, exact};
-use crate::householder::HouseholderQr;
 
 /// The most joints per arm the planner takes. Six give eq. (20) as the paper writes it; seven
 /// or eight (redundant arms, an arm on a rail) the least-norm solution with a null-space term.
@@ -37,7 +37,7 @@ enum Solver {
         wrist_to_tool: Option<Vector3<f64>>,
     },
     /// More joints: `J^T = Q R` (Householder, fixed size, `Q` kept as its reflectors:
-    /// `householder.rs`). Then `J = R^T Q^T`, the least-norm solution of `J dq = xi` is
+    /// `coop_kinematics::linalg::HouseholderQr`). Then `J = R^T Q^T`, the least-norm solution of `J dq = xi` is
     /// `dq = Q R^-T xi`, the projector onto the null space is `I - Q Q^T`, and `R` (6 x 6) has
     /// the singular values of `J`, which the conditioning check reads. No normal equations:
     /// `J J^T` would square the condition number.
@@ -49,7 +49,7 @@ impl Solver {
         if model.dof() == 6 {
             return Ok(Self::Square {
                 jacobian: model.base_aligned_jacobian6(ws)?,
-                wrist_to_tool: model.wrist_to_tool(ws),
+                wrist_to_tool: model.wrist_to_tool(ws)?,
             });
         }
         let mut columns = [[0.0; 6]; MAX_JOINTS];
@@ -85,11 +85,7 @@ impl Solver {
         n: usize,
         lambda2: f64,
     ) -> Result<Joints, Singular> {
-        let not_positive = |m: &Matrix6<f64>| Singular {
-            column: 0,
-            pivot: 0.0,
-            scale: m.amax(),
-        };
+        let not_positive = |m: &Matrix6<f64>| Singular::NotPositiveDefinite { scale: m.amax() };
         match self {
             Self::Square { jacobian, .. } if lambda2 > 0.0 => {
                 // (J^T J + lambda^2 I) dq = J^T rhs: symmetric positive definite for lambda > 0.
@@ -120,9 +116,9 @@ impl Solver {
                 let r = qr.r();
                 let singular = || {
                     let diagonal = r.diagonal().map(f64::abs);
-                    Singular {
-                        column: diagonal.imin(),
-                        pivot: diagonal.min(),
+                    Singular::RankDeficient {
+                        index: diagonal.imin(),
+                        diagonal: diagonal.min(),
                         scale: r.amax(),
                     }
                 };
@@ -183,11 +179,15 @@ pub struct ArmStepper<'m> {
 
 impl<'m> ArmStepper<'m> {
     /// Starts at `q`: forward kinematics, Jacobian and the exact `sigma_min` there (returned).
-    /// The arm needs 6 to [`MAX_JOINTS`] joints (else [`StepError::NotSixJoints`]).
+    /// The arm needs 6 to [`MAX_JOINTS`] joints (else [`StepError::JointCount`]).
     pub fn new(model: &'m ArmModel, q: &[f64]) -> Result<(Self, f64), StepError> {
         let n = model.dof();
         if !(6..=MAX_JOINTS).contains(&n) {
-            return Err(StepError::NotSixJoints { dof: n });
+            return Err(StepError::JointCount {
+                dof: n,
+                min: 6,
+                max: MAX_JOINTS,
+            });
         }
         let mut ws = ArmWorkspace::new(model);
         let base_from_tool = model.forward_kinematics(&mut ws, q)?;
@@ -355,7 +355,7 @@ impl<'m> ArmStepper<'m> {
                         wrist_to_tool,
                     } => {
                         self.model.base_aligned_jacobian6_into(&self.ws, jacobian)?;
-                        *wrist_to_tool = self.model.wrist_to_tool(&self.ws);
+                        *wrist_to_tool = self.model.wrist_to_tool(&self.ws)?;
                     }
                     solver => *solver = Solver::at(self.model, &self.ws)?,
                 }
@@ -673,7 +673,7 @@ mod tests {
         let five = builder.build().unwrap();
         assert!(matches!(
             ArmStepper::new(&five, &[0.1; 5]),
-            Err(StepError::NotSixJoints { dof: 5 })
+            Err(StepError::JointCount { dof: 5, .. })
         ));
     }
 

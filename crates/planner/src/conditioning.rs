@@ -42,7 +42,7 @@
 
 use coop_se3::{Matrix6, Vector6};
 
-use crate::jacobi_svd::smallest_singular;
+use coop_kinematics::linalg::{Ldl6, smallest_singular};
 
 /// Tracks one arm's smallest singular value of its body Jacobian.
 #[derive(Clone, Copy, Debug)]
@@ -113,9 +113,9 @@ impl SigmaMonitor {
             for fraction in [0.0625, 1.0] {
                 let lower = upper * (1.0 - fraction * tolerance);
                 if lower >= 2.0 * threshold
-                    && let Some(factors) = ldl6(&gram_lower(j, lower * lower))
+                    && let Some(factors) = Ldl6::factor(&gram_lower(j, lower * lower))
                 {
-                    let w = ldl6_solve(&factors, &self.v);
+                    let w = factors.solve(&self.v);
                     let norm = w.norm();
                     if norm.is_finite() && norm > 0.0 {
                         self.v = w / norm;
@@ -202,7 +202,7 @@ fn frobenius_distance(a: &Matrix6<f64>, b: &Matrix6<f64>) -> f64 {
 }
 
 /// The lower triangle of `J^T J - shift I`, row by row (`[p][q]` for `q <= p`): the dot products
-/// of `J`'s columns, which nalgebra keeps contiguous. Inlined with [`ldl6`], so that the matrix
+/// of `J`'s columns, which nalgebra keeps contiguous. Inlined with [`Ldl6::factor`], so that the matrix
 /// is not built in memory.
 #[inline(always)]
 fn gram_lower(j: &Matrix6<f64>, shift: f64) -> [[f64; 6]; 6] {
@@ -225,101 +225,6 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     let even = a[0] * b[0] + a[2] * b[2] + a[4] * b[4];
     let odd = a[1] * b[1] + a[3] * b[3] + a[5] * b[5];
     even + odd
-}
-
-/// `a = L D L^T` with `L` unit lower triangular: Cholesky without its square roots (Cholesky's
-/// factor is `L D^(1/2)`), so the six pivots cost a division each and no `sqrt` sits on the
-/// factorisation's dependency chain (a certificate is one long chain of dependent operations,
-/// and its time is the chain's length).
-struct Ldl6 {
-    /// The strict lower triangle of `L D` (`[i][k] = L_ik D_kk` for `k < i`). Kept unscaled,
-    /// so that a pivot's reciprocal enters the next column's sums by one product
-    /// (`c_jk^2 / D_kk`), not three (`L_jk`, then `L_jk D_kk`, then `L_jk (L_jk D_kk)`): the
-    /// chain from one pivot to the next is a division, a product and a difference.
-    c: [[f64; 6]; 6],
-    /// `1 / D_jj`.
-    inverse_pivot: [f64; 6],
-}
-
-impl Ldl6 {
-    /// `L_ik`, `k < i`.
-    #[inline(always)]
-    fn l(&self, i: usize, k: usize) -> f64 {
-        self.c[i][k] * self.inverse_pivot[k]
-    }
-}
-
-/// The `L D L^T` factors of the symmetric 6 x 6 `a`, read from its lower triangle; `None` when a
-/// pivot is not positive (or NaN): `a` is then not positive definite (Sylvester's law of
-/// inertia: `D` has as many positive entries as `a` has positive eigenvalues).
-#[inline(always)]
-fn ldl6(a: &[[f64; 6]; 6]) -> Option<Ldl6> {
-    let mut c = [[0.0; 6]; 6];
-    let mut inverse_pivot = [0.0; 6];
-    let positive = ldl6_column::<0>(a, &mut c, &mut inverse_pivot)
-        && ldl6_column::<1>(a, &mut c, &mut inverse_pivot)
-        && ldl6_column::<2>(a, &mut c, &mut inverse_pivot)
-        && ldl6_column::<3>(a, &mut c, &mut inverse_pivot)
-        && ldl6_column::<4>(a, &mut c, &mut inverse_pivot)
-        && ldl6_column::<5>(a, &mut c, &mut inverse_pivot);
-    positive.then_some(Ldl6 { c, inverse_pivot })
-}
-
-/// Column `J` of [`ldl6`]: the pivot `D_JJ` (false when it is not positive) and the column
-/// `c_iJ` below it. `J` is a constant so that every loop has a fixed trip count and the whole
-/// factorisation unrolls into straight-line code with its entries in registers: with `j` a loop
-/// variable LLVM kept the triangular loops rolled, `c` on the stack (cleared by a call to
-/// `memset`), and a certificate took about 1,190 instructions, 720 now (callgrind, the command
-/// of docs/performance.md, paper example at N = 400: `SigmaMonitor::update` less its cost per
-/// step at N = 10^5, over the 278 certificates). The operations and their order are those of
-/// the loop, so the results are the same bit for bit.
-#[allow(clippy::needless_range_loop)] // indices as in the formulas
-#[inline(always)]
-fn ldl6_column<const J: usize>(
-    a: &[[f64; 6]; 6],
-    c: &mut [[f64; 6]; 6],
-    inverse_pivot: &mut [f64; 6],
-) -> bool {
-    // D_JJ = a_JJ - sum_k L_Jk^2 D_kk = a_JJ - sum_k c_Jk^2 / D_kk (the latest pivot last, so
-    // the rest of the sum is ready when its reciprocal arrives).
-    let mut d = a[J][J];
-    for k in 0..J {
-        d -= c[J][k] * c[J][k] * inverse_pivot[k];
-    }
-    if d.is_nan() || d <= 0.0 {
-        return false;
-    }
-    inverse_pivot[J] = 1.0 / d;
-    for i in J + 1..6 {
-        // c_iJ = L_iJ D_JJ = a_iJ - sum_k L_ik L_Jk D_kk.
-        let mut s = a[i][J];
-        for k in 0..J {
-            s -= c[i][k] * c[J][k] * inverse_pivot[k];
-        }
-        c[i][J] = s;
-    }
-    true
-}
-
-/// Solves `L D L^T x = b` with the factors of [`ldl6`].
-fn ldl6_solve(f: &Ldl6, b: &Vector6<f64>) -> Vector6<f64> {
-    let mut y = [0.0; 6];
-    for i in 0..6 {
-        let mut s = b[i];
-        for (k, yk) in y.iter().enumerate().take(i) {
-            s -= f.l(i, k) * yk;
-        }
-        y[i] = s;
-    }
-    let mut x = Vector6::zeros();
-    for i in (0..6).rev() {
-        let mut s = y[i] * f.inverse_pivot[i];
-        for k in i + 1..6 {
-            s -= f.l(k, i) * x[k];
-        }
-        x[i] = s;
-    }
-    x
 }
 
 #[cfg(test)]
@@ -427,7 +332,7 @@ mod tests {
     }
 
     #[test]
-    fn ldl_factors_and_solves_and_refuses_indefinite_matrices() {
+    fn the_shifted_gram_matrix_is_positive_definite_exactly_below_sigma_min_squared() {
         let j = path(3);
         let a = j.tr_mul(&j);
         let lower = gram_lower(&j, 0.0);
@@ -436,23 +341,8 @@ mod tests {
                 assert!((lower[p][q] - a[(p, q)]).abs() < 1e-14, "({p}, {q})");
             }
         }
-        let f = ldl6(&lower).unwrap();
-        let l = Matrix6::from_fn(|i, k| match i.cmp(&k) {
-            std::cmp::Ordering::Equal => 1.0,
-            std::cmp::Ordering::Greater => f.l(i, k),
-            std::cmp::Ordering::Less => 0.0,
-        });
-        let d = Matrix6::from_diagonal(&Vector6::from_fn(|i, _| 1.0 / f.inverse_pivot[i]));
-        assert!((l * d * l.transpose() - a).norm() < 1e-12 * a.norm());
-        // Cholesky's factor is L D^(1/2): nalgebra's agrees.
-        let g = a.cholesky().unwrap().unpack();
-        let d_half = d.map(f64::sqrt);
-        assert!((l * d_half - g).norm() < 1e-12 * g.norm());
-        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, 0.0, 1.5);
-        let x = ldl6_solve(&f, &b);
-        assert!((a * x - b).norm() < 1e-10 * b.norm());
         let sigma = exact(&j);
-        assert!(ldl6(&gram_lower(&j, (sigma * 1.001).powi(2))).is_none());
-        assert!(ldl6(&gram_lower(&j, (sigma * 0.999).powi(2))).is_some());
+        assert!(Ldl6::factor(&gram_lower(&j, (sigma * 1.001).powi(2))).is_none());
+        assert!(Ldl6::factor(&gram_lower(&j, (sigma * 0.999).powi(2))).is_some());
     }
 }

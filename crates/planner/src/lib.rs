@@ -60,8 +60,6 @@
 
 mod arm;
 mod conditioning;
-mod householder;
-mod jacobi_svd;
 mod predictor;
 mod segment;
 mod timing;
@@ -1105,16 +1103,7 @@ pub fn plan(
             None
         };
         for (i, (arm, stepper)) in system.arms().iter().zip(&mut arms).enumerate() {
-            let singular = |sigma: f64| PlanError::Singular {
-                arm: arm.name.clone(),
-                step: k,
-                sigma_min: sigma,
-                threshold: settings.min_sigma,
-            };
-            let step_error = |e: StepError| match e {
-                StepError::Singular(s) => singular(s.pivot),
-                other => PlanError::Settings(format!("arm `{}`: {other}", arm.name)),
-            };
+            let step_error = |e: StepError| PlanError::Settings(format!("arm `{}`: {e}", arm.name));
             // Damped least squares for the arms below the onset, lambda^2 = max^2 (1 - s^2).
             if let Some(d) = &settings.damping {
                 let ratio = (sigma_min[i] / d.onset).min(1.0);

@@ -5,10 +5,14 @@
 //! body twist from the reached tool pose to the target (metres and radians mixed with a 1 m
 //! length scale).
 
+mod branch;
 mod closed_form;
+mod geometry;
 mod numeric;
+mod subproblems;
 
-pub use closed_form::{Branch, BranchSolution, Elbow, Shoulder, SphericalWristIk, Wrist};
+pub use branch::{Branch, BranchSolution, Elbow, Shoulder, Wrist};
+pub use geometry::SphericalWristIk;
 pub use numeric::{IkReport, IkSettings};
 
 use crate::fk::JointVectorError;

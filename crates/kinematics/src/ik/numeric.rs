@@ -3,8 +3,9 @@
 use coop_se3::{Isometry3, Matrix6, Vector6, log_se3};
 
 use super::IkError;
-use crate::fk::{ArmWorkspace, Frame};
+use crate::jacobian::Frame;
 use crate::model::ArmModel;
+use crate::workspace::ArmWorkspace;
 
 /// Settings of the numeric IK ([`ArmModel::solve_ik`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,6 +92,7 @@ impl ArmModel {
         settings: &IkSettings,
     ) -> Result<IkReport, IkError> {
         self.check_joint_vector(q)?;
+        self.check_workspace(ws)?;
         let target_finite = base_from_target
             .translation
             .vector

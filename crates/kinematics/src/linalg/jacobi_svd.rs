@@ -1,9 +1,8 @@
 //! The smallest singular value of a 6 x 6 matrix and its right singular vector, by one-sided
-//! Jacobi on the transposed triangular factor of a pivoted QR: the exact SVDs of the
+//! Jacobi on the transposed triangular factor of a pivoted QR: the exact SVDs of the planner's
 //! conditioning check (each arm's start, the summary's minimum, and every step near a
-//! singularity), in fewer instructions than nalgebra's general Golub-Kahan SVD takes for a
-//! `Matrix6`, with three rotations at a time in flight (docs/performance.md, "The fixed part of
-//! a plan").
+//! singularity). Fixed size and three rotations at a time in flight make it cheaper than
+//! nalgebra's general Golub-Kahan SVD of a `Matrix6`.
 //!
 //! Method (Drmač and Veselić, "New fast and accurate Jacobi SVD algorithm I", SIAM J. Matrix
 //! Anal. Appl. 29 (2008), Sec. 2 and 3, without their refinements):
@@ -49,7 +48,16 @@ const MAX_SWEEPS: usize = 40;
 
 /// `sigma_min(j)` and a unit right singular vector of it; `None` for a matrix with a
 /// non-finite entry.
-pub(crate) fn smallest_singular(j: &Matrix6<f64>) -> Option<(f64, Vector6<f64>)> {
+///
+/// ```
+/// use coop_kinematics::linalg::smallest_singular;
+/// use nalgebra::{Matrix6, Vector6};
+/// let j = Matrix6::from_diagonal(&Vector6::new(3.0, 2.0, 0.5, 4.0, 1.0, 6.0));
+/// let (sigma, v) = smallest_singular(&j).unwrap();
+/// assert!((sigma - 0.5).abs() < 1e-15);
+/// assert!((v[2].abs() - 1.0).abs() < 1e-15);
+/// ```
+pub fn smallest_singular(j: &Matrix6<f64>) -> Option<(f64, Vector6<f64>)> {
     if !j.iter().all(|x| x.is_finite()) {
         return None;
     }
@@ -301,7 +309,7 @@ mod tests {
     }
 
     /// Every one of 200,000 seeded random and graded matrices converges within the sweep cap
-    /// (with a threshold of `eps` on the cosine, some of them rotated for ever).
+    /// (with a threshold of `eps` on the cosine, some of them would rotate for ever).
     #[test]
     fn converges_on_many_seeded_matrices() {
         let mut state = 0x5eed_5eedu64;

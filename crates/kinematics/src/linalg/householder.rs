@@ -1,8 +1,8 @@
 //! The QR factorisation of a redundant arm's `J^T` (zero-padded to 8 x 6), kept as six
-//! Householder reflectors, and the two products the step needs of it.
+//! Householder reflectors, and the two products a least-norm step needs of it.
 //!
-//! For `n > 6` joints the planner solves `J dq = xi` in the least-norm sense and adds a motion in
-//! the null space of `J` (`arm.rs`). With `J^T = Q R` (`Q` 8 x 6 with orthonormal columns, `R`
+//! For `n > 6` joints `coop-planner` solves `J dq = xi` in the least-norm sense and adds a motion
+//! in the null space of `J`. With `J^T = Q R` (`Q` 8 x 6 with orthonormal columns, `R`
 //! 6 x 6 upper triangular) and `Q_full = H_0 H_1 ... H_5` the 8 x 8 orthogonal matrix whose first
 //! six columns are `Q`,
 //!
@@ -13,10 +13,8 @@
 //! so one sweep of the reflectors over `z` and one back give the whole rate, and `Q` is never
 //! formed. This is LAPACK's `dgeqr2` (Golub and Van Loan, "Matrix Computations", 4th ed.,
 //! Algorithm 5.2.1) in fixed size: `H_k = I - tau_k v_k v_k^T` with `v_k` zero above entry `k`
-//! and 1 at it. nalgebra's generic QR, with its `Q` formed, was about 6,100 of the 11,200
-//! instructions of a Panda's open-loop arm-step (callgrind of `coop plan
-//! tasks/two-pandas-tray.toml --steps 1000 --mode open-loop`, the command of
-//! docs/performance.md).
+//! and 1 at it. `Q` is never formed: applying the reflectors is cheaper than a general QR that
+//! builds it.
 //!
 //! Padding rows (joints past the arm's `n`) are zero in `J^T`; the reflectors then leave those
 //! entries alone (their `v_k` entries are 0), so the padding's rates are `z`'s, which the
@@ -24,14 +22,32 @@
 
 use coop_se3::{Matrix6, Vector6};
 
-use crate::MAX_JOINTS;
+/// Rows of the padded `J^T`: the most joints of an arm this factorisation takes.
+pub const QR_ROWS: usize = 8;
 
-/// Rows of the padded `J^T`.
-const ROWS: usize = MAX_JOINTS;
+/// Rows of the padded `J^T`, shorter in the formulas.
+const ROWS: usize = QR_ROWS;
 
-/// `J^T = Q R` of a 6 x [`ROWS`] (padded) Jacobian.
+/// `J^T = Q R` of a 6 x [`QR_ROWS`] (zero-padded) Jacobian.
+///
+/// ```
+/// use coop_kinematics::linalg::{HouseholderQr, QR_ROWS};
+/// use nalgebra::Vector6;
+/// // A 7-joint Jacobian whose first six columns are the identity and whose last is e_0.
+/// let mut columns = [[0.0; 6]; QR_ROWS];
+/// for k in 0..6 {
+///     columns[k][k] = 1.0;
+/// }
+/// columns[6][0] = 1.0;
+/// let qr = HouseholderQr::new(&columns);
+/// // The least-norm solution of J dq = e_0 shares the motion between joints 0 and 6.
+/// let xi = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// let u = qr.r().tr_solve_upper_triangular(&xi).unwrap();
+/// let dq = qr.range_plus_null(&u, &[0.0; QR_ROWS]);
+/// assert!((dq[0] - 0.5).abs() < 1e-15 && (dq[6] - 0.5).abs() < 1e-15);
+/// ```
 #[derive(Clone, Debug)]
-pub(crate) struct HouseholderQr {
+pub struct HouseholderQr {
     /// Column `k`: `R`'s column `k` in entries `0..=k` and `v_k` below (its 1 at `k` not
     /// stored), as LAPACK keeps them.
     a: [[f64; ROWS]; 6],
@@ -44,13 +60,13 @@ pub(crate) struct HouseholderQr {
 impl HouseholderQr {
     /// Factors `J^T`; `columns[j]` is the Jacobian's column `j` (a joint's 6-vector), zero for
     /// padding joints.
-    pub(crate) fn new(columns: &[[f64; 6]; ROWS]) -> Self {
+    pub fn new(columns: &[[f64; 6]; QR_ROWS]) -> Self {
         // a[k] is column k of J^T (row k of J), factored in place.
         let mut a: [[f64; ROWS]; 6] =
             std::array::from_fn(|k| std::array::from_fn(|i| columns[i][k]));
         let mut tau = [0.0; 6];
-        // One const-generic call per column, as `conditioning::ldl6_column`: with constant
-        // trip counts the loops unroll and the factor stays in registers.
+        // One const-generic call per column: with constant trip counts the loops unroll and
+        // the factor stays in registers.
         factor_column::<0>(&mut a, &mut tau);
         factor_column::<1>(&mut a, &mut tau);
         factor_column::<2>(&mut a, &mut tau);
@@ -61,13 +77,13 @@ impl HouseholderQr {
         Self { a, tau, r }
     }
 
-    /// `R`.
-    pub(crate) fn r(&self) -> &Matrix6<f64> {
+    /// `R` (6 x 6, upper triangular): its singular values are `J`'s.
+    pub fn r(&self) -> &Matrix6<f64> {
         &self.r
     }
 
     /// `Q u + (I - Q Q^T) z`: `u` along the rows of `J`, `z` projected onto `J`'s null space.
-    pub(crate) fn range_plus_null(&self, u: &Vector6<f64>, z: &[f64; ROWS]) -> [f64; ROWS] {
+    pub fn range_plus_null(&self, u: &Vector6<f64>, z: &[f64; QR_ROWS]) -> [f64; QR_ROWS] {
         let mut w = *z;
         self.apply_q_full_transpose(&mut w);
         w[..6].copy_from_slice(u.as_slice());
@@ -217,10 +233,9 @@ mod tests {
             let scale = 1.0 + xi.norm() / sigma_min;
             prop_assert!((j * dq - xi).norm() < 1e-12 * scale);
             // The least-norm solution and the null-space projector from nalgebra's QR of J^T
-            // (J^T = Q_r R_r, so J Q_r u = R_r^T u): not from its SVD (`pseudo_inverse`),
-            // whose backward error reaches 1e-11 |J| on about one random 6 x 8 matrix in
-            // 7,000 (a scratch count, 3 in 20,000; nalgebra issue #1172 is of this kind), so
-            // that this test failed in about one run of 256 cases in 25.
+            // (J^T = Q_r R_r, so J Q_r u = R_r^T u), not from its SVD (`pseudo_inverse`), whose
+            // backward error reaches 1e-11 |J| on rare random 6 x 8 matrices (nalgebra issue
+            // #1172 is of this kind).
             let q_r = reference.q();
             let least_norm = q_r * reference.r().tr_solve_upper_triangular(&xi).unwrap();
             let z = SVector::<f64, ROWS>::from(z);
@@ -246,12 +261,11 @@ mod tests {
         assert!((qr.r().tr_mul(qr.r()) - j * j.transpose()).norm() < 1e-14);
     }
 
-    /// The case on which the proptest above failed in CI on 2026-12-15, while it still took
-    /// nalgebra's pseudo-inverse as the reference: `sigma_min` 0.37, yet that reference was
-    /// 1.3e-11 off (its SVD's backward error was 2.9e-11). Our rate meets `J dq = xi` to
-    /// rounding and agrees with the QR reference.
+    /// A well-conditioned case (`sigma_min` 0.37) on which nalgebra's pseudo-inverse is
+    /// 1.3e-11 off (its SVD's backward error is 2.9e-11): the rate meets `J dq = xi` to rounding
+    /// and agrees with the QR reference.
     #[test]
-    fn the_ci_case_of_2026_12_15_is_the_least_norm_solution() {
+    fn a_case_where_the_svd_pseudo_inverse_is_inaccurate_is_the_least_norm_solution() {
         let columns: [[f64; 6]; ROWS] = [
             [
                 0.8209283434174771,
