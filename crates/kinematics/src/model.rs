@@ -30,7 +30,7 @@ pub enum ModelSource {
 /// places it in the world); `flange` is the mounting face of the last link; `tool` is the frame
 /// the paper's `H` describes (eq. 3a), `flange_from_tool` away from the flange.
 ///
-/// A model is made once (from a DH table, a URDF chain or [`ArmModelBuilder`]) and shared; every
+/// A model is made once (from a DH table, a URDF chain or [`ArmModelBuilder`](crate::ArmModelBuilder)) and shared; every
 /// computation writes into an [`crate::ArmWorkspace`] made from it, so loops allocate nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArmModel {

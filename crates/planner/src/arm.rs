@@ -37,10 +37,10 @@ enum Solver {
         wrist_to_tool: Option<Vector3<f64>>,
     },
     /// More joints: `J^T = Q R` (Householder, fixed size, `Q` kept as its reflectors:
-    /// `coop_kinematics::linalg::HouseholderQr`). Then `J = R^T Q^T`, the least-norm solution of `J dq = xi` is
-    /// `dq = Q R^-T xi`, the projector onto the null space is `I - Q Q^T`, and `R` (6 x 6) has
-    /// the singular values of `J`, which the conditioning check reads. No normal equations:
-    /// `J J^T` would square the condition number.
+    /// `coop_kinematics::linalg::HouseholderQr`). Then `J = R^T Q^T`, the least-norm solution
+    /// of `J dq = xi` is `dq = Q R^-T xi`, the projector onto the null space is `I - Q Q^T`,
+    /// and `R` (6 x 6) has the singular values of `J`, which the conditioning check reads. No
+    /// normal equations: `J J^T` would square the condition number.
     Redundant(HouseholderQr),
 }
 

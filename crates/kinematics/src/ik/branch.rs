@@ -12,7 +12,7 @@ pub(super) fn wrist_label(value: f64) -> Wrist {
     }
 }
 
-/// Which side of the shoulder the wrist centre is on (see [`SphericalWristIk`] for the exact
+/// Which side of the shoulder the wrist centre is on (see [`SphericalWristIk`](super::SphericalWristIk) for the exact
 /// definition). On an arm without shoulder offset, `Right` reaches to the front of link 1 and
 /// `Left` over its back.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,7 +24,7 @@ pub enum Shoulder {
     Right,
 }
 
-/// Which side of the shoulder-wrist line the elbow is on (see [`SphericalWristIk`]).
+/// Which side of the shoulder-wrist line the elbow is on (see [`SphericalWristIk`](super::SphericalWristIk)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Elbow {
@@ -34,7 +34,7 @@ pub enum Elbow {
     Down,
 }
 
-/// Sign of joint 5 from its straight position (see [`SphericalWristIk`]).
+/// Sign of joint 5 from its straight position (see [`SphericalWristIk`](super::SphericalWristIk)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Wrist {
@@ -93,11 +93,11 @@ impl fmt::Display for Wrist {
 }
 
 /// One of the (up to) eight solution branches of a 6R arm with a spherical wrist: shoulder,
-/// elbow and wrist configuration, as defined in [`SphericalWristIk`].
+/// elbow and wrist configuration, as defined in [`SphericalWristIk`](super::SphericalWristIk).
 ///
 /// Written and parsed as `shoulder-elbow-wrist`, e.g. `right-up-noflip`. Parsing ignores case and
 /// also takes the one-letter forms `r-u-n` and `run` (`l`/`r`, `u`/`d`, `n`/`f`, the letters of
-/// Corke's toolbox, with the same meaning for the PUMA 560, see [`SphericalWristIk`]).
+/// Corke's toolbox, with the same meaning for the PUMA 560, see [`SphericalWristIk`](super::SphericalWristIk)).
 ///
 /// ```
 /// use coop_kinematics::ik::{Branch, Elbow, Shoulder, Wrist};
@@ -119,7 +119,7 @@ pub struct Branch {
 }
 
 impl Branch {
-    /// The eight branches, in the order [`SphericalWristIk::solve`] returns them: right before
+    /// The eight branches, in the order [`SphericalWristIk::solve`](super::SphericalWristIk::solve) returns them: right before
     /// left, up before down, noflip before flip.
     pub const ALL: [Branch; 8] = {
         use Elbow::{Down, Up};
@@ -244,7 +244,7 @@ pub struct BranchSolution {
     /// Joint angles (rad), each wrapped into its joint limits when a multiple of `2 pi` allows,
     /// else into `(-pi, pi]`.
     pub q: [f64; 6],
-    /// The branch of `q` (what [`SphericalWristIk::branch_of`] returns for it).
+    /// The branch of `q` (what [`SphericalWristIk::branch_of`](super::SphericalWristIk::branch_of) returns for it).
     pub branch: Branch,
     /// `|log(base_from_tool(q)^-1 target)|` by the model's forward kinematics.
     pub residual: f64,
