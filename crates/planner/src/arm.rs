@@ -239,7 +239,7 @@ impl<'m> ArmStepper<'m> {
 
     /// `sigma_min` of the Jacobian at [`ArmStepper::q`]: a certified lower bound at most
     /// `tolerance` (relative, in `[0, 1)`) below the exact value, exact when it comes below
-    /// `2 threshold` or with `tolerance = 0` (see `PlannerSettings::sigma_tolerance`).
+    /// `2 threshold` or with `tolerance = 0` (see `PlannerConfig::sigma_tolerance`).
     // Every step calls it: left to itself, LLVM stopped inlining it into the plan loop when that
     // grew, which cost about 40 instructions per arm-step (callgrind).
     #[inline]
@@ -249,7 +249,7 @@ impl<'m> ArmStepper<'m> {
     }
 
     /// The damping `lambda` (m, >= 0) of the rates from now on: 0 (the default) solves eq. (20)
-    /// exactly; above 0, damped least squares (see the crate's `PlannerSettings::damping`).
+    /// exactly; above 0, damped least squares (see the crate's `PlannerConfig::damping`).
     pub fn set_damping(&mut self, lambda: f64) {
         self.lambda2 = lambda * lambda;
     }

@@ -47,7 +47,7 @@ use coop_se3::{
 };
 use nalgebra::Quaternion;
 
-use crate::Motion;
+use crate::problem::Motion;
 
 /// `cos(theta / 2)` and `sin(theta / 2)` of `M(tau)`'s rotation angle `theta = tau phi`: all
 /// that the closed forms need of `M(tau)`.

@@ -13,7 +13,8 @@ use std::str::FromStr;
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::JointLimits;
 
-use crate::{Joints, MAX_JOINTS, StepView, StepVisitor};
+use crate::arm::{Joints, MAX_JOINTS};
+use crate::visit::{StepView, StepVisitor};
 
 /// The profile `tau = s(u)`, `u = t / t_f`, of a plan: `s(0) = 0`, `s(1) = 1`, increasing.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -6,11 +6,30 @@ mod common;
 
 use common::{paper_system, turned};
 use coop_grasp::{CooperativeArm, CooperativeSystem};
-use coop_planner::{InitialConfiguration, Mode, Motion, PlanError, PlannerSettings, plan};
+use coop_planner::{
+    InitialConfiguration, InitialError, Mode, Motion, PlanError, PlannerConfig, Problem, Run,
+    RunSummary, plan,
+};
 use coop_se3::{Isometry3, Vector3};
 
 fn initial(m: usize) -> Vec<InitialConfiguration> {
     vec![InitialConfiguration::Branch("right-up-noflip".parse().unwrap()); m]
+}
+
+/// Plans `motion` for `system` from `initial` with `run` and `config`, discarding the instants.
+fn plan_with(
+    system: &CooperativeSystem,
+    motion: &Motion,
+    initial: &[InitialConfiguration],
+    run: Run,
+    config: &PlannerConfig,
+) -> Result<RunSummary, PlanError> {
+    let problem = Problem {
+        system,
+        motion,
+        initial,
+    };
+    plan(&problem, run, config, &mut ())
 }
 
 fn lifted(height: f64) -> (CooperativeSystem, Motion) {
@@ -30,12 +49,12 @@ fn a_grasp_out_of_reach_at_t0_names_the_arm() {
     arms[2].world_from_base = turned(3600.0, -0.2);
     let k: Vec<_> = (0..3).map(|i| *system.master_grasp_from_grasp(i)).collect();
     let far = CooperativeSystem::new(arms, 0, k).unwrap();
-    let error = plan(
+    let error = plan_with(
         &far,
         &motion,
         &initial(3),
-        &PlannerSettings::default(),
-        &mut (),
+        Run::default(),
+        &PlannerConfig::default(),
     )
     .unwrap_err();
     assert!(
@@ -50,18 +69,25 @@ fn a_given_configuration_that_misses_the_grasp_reports_its_residual() {
     let (system, motion) = paper_system();
     let mut start = initial(3);
     start[1] = InitialConfiguration::Given(vec![0.0, 0.5, 1.0, 0.0, -0.5, 0.0]);
-    let error = plan(
+    let error = plan_with(
         &system,
         &motion,
         &start,
-        &PlannerSettings::default(),
-        &mut (),
+        Run::default(),
+        &PlannerConfig::default(),
     )
     .unwrap_err();
     assert!(
-        matches!(&error, PlanError::Unreachable { arm, reason } if arm == "R2" && reason.contains("residual")),
+        matches!(
+            &error,
+            PlanError::Unreachable {
+                arm,
+                source: InitialError::GivenMissesGrasp { residual, tolerance },
+            } if arm == "R2" && residual > tolerance
+        ),
         "{error}"
     );
+    assert!(error.to_string().contains("residual"), "{error}");
 }
 
 #[test]
@@ -69,13 +95,12 @@ fn stretching_an_arm_straight_is_reported_as_singular_with_step_and_sigma() {
     // Lifting the plate by 1.2 m takes the arms beyond their reach: on the way, they stretch.
     let (system, motion) = lifted(1.2);
     for mode in Mode::ALL {
-        let settings = PlannerSettings {
-            steps: 2000,
-            mode,
+        let config = PlannerConfig {
             min_sigma: 1e-2,
-            ..PlannerSettings::default()
+            ..PlannerConfig::default()
         };
-        let error = plan(&system, &motion, &initial(3), &settings, &mut ()).unwrap_err();
+        let run = Run { steps: 2000, mode };
+        let error = plan_with(&system, &motion, &initial(3), run, &config).unwrap_err();
         match &error {
             PlanError::Singular {
                 arm,
@@ -108,13 +133,15 @@ fn a_joint_limit_crossed_names_arm_joint_step_and_value() {
     let turn = Isometry3::rotation(Vector3::new(-170f64.to_radians(), 0.0, 0.0));
     let end = Isometry3::from_parts(start.translation, turn.rotation * start.rotation);
     let motion = Motion::on_master_grasp(&start, &end);
-    let settings = PlannerSettings {
+    let config = PlannerConfig {
+        min_sigma: 0.0,
+        ..PlannerConfig::default()
+    };
+    let run = Run {
         steps: 300,
         mode: Mode::Newton,
-        min_sigma: 0.0,
-        ..PlannerSettings::default()
     };
-    let error = plan(&system, &motion, &initial(3), &settings, &mut ()).unwrap_err();
+    let error = plan_with(&system, &motion, &initial(3), run, &config).unwrap_err();
     match &error {
         PlanError::JointLimit {
             arm,
@@ -128,7 +155,10 @@ fn a_joint_limit_crossed_names_arm_joint_step_and_value() {
             assert!(*step >= 1 && *step <= 300);
             assert!(value < lower || value > upper);
         }
-        PlanError::NotConverged { .. } | PlanError::Singular { .. } => {
+        PlanError::NotConverged { .. }
+        | PlanError::Singular { .. }
+        | PlanError::StepFailed { .. }
+        | PlanError::NonFiniteJacobian { .. } => {
             panic!("expected a joint limit first: {error}");
         }
         other => panic!("{other}"),
@@ -138,36 +168,67 @@ fn a_joint_limit_crossed_names_arm_joint_step_and_value() {
 #[test]
 fn bad_settings_and_non_six_joint_arms_are_refused() {
     let (system, motion) = paper_system();
-    for settings in [
-        PlannerSettings {
-            steps: 0,
-            ..PlannerSettings::default()
-        },
-        PlannerSettings {
-            duration: 0.0,
-            ..PlannerSettings::default()
-        },
-        PlannerSettings {
-            duration: f64::NAN,
-            ..PlannerSettings::default()
-        },
-        PlannerSettings {
-            newton_tolerance: f64::NAN,
-            ..PlannerSettings::default()
-        },
+    for steps in [0, coop_planner::MAX_STEPS + 1] {
+        let run = Run {
+            steps,
+            ..Run::default()
+        };
+        let error = plan_with(
+            &system,
+            &motion,
+            &initial(3),
+            run,
+            &PlannerConfig::default(),
+        );
+        assert!(
+            matches!(error, Err(PlanError::StepCount { steps: s, .. }) if s == steps),
+            "{error:?}"
+        );
+    }
+    for (config, name) in [
+        (
+            PlannerConfig {
+                duration: 0.0,
+                ..PlannerConfig::default()
+            },
+            "duration",
+        ),
+        (
+            PlannerConfig {
+                duration: f64::NAN,
+                ..PlannerConfig::default()
+            },
+            "duration",
+        ),
+        (
+            PlannerConfig {
+                newton_tolerance: f64::NAN,
+                ..PlannerConfig::default()
+            },
+            "newton_tolerance",
+        ),
+        (
+            PlannerConfig {
+                sigma_tolerance: 1.0,
+                ..PlannerConfig::default()
+            },
+            "sigma_tolerance",
+        ),
     ] {
-        assert!(matches!(
-            plan(&system, &motion, &initial(3), &settings, &mut ()),
-            Err(PlanError::Settings(_))
-        ));
+        let error = plan_with(&system, &motion, &initial(3), Run::default(), &config).unwrap_err();
+        assert!(
+            matches!(&error, PlanError::InvalidConfig { field, .. } if *field == name),
+            "{error:?}"
+        );
+        assert!(error.to_string().contains(&format!("`{name}`")), "{error}");
     }
     assert!(matches!(
-        plan(
+        plan_with(
             &system,
             &motion,
             &initial(2),
-            &PlannerSettings::default(),
-            &mut ()
+            Run::default(),
+            &PlannerConfig::default(),
         ),
         Err(PlanError::InitialCount { given: 2, arms: 3 })
     ));
@@ -183,12 +244,12 @@ fn bad_settings_and_non_six_joint_arms_are_refused() {
     arms[1].model = three;
     let k: Vec<_> = (0..3).map(|i| *system.master_grasp_from_grasp(i)).collect();
     let short = CooperativeSystem::new(arms, 0, k).unwrap();
-    let error = plan(
+    let error = plan_with(
         &short,
         &motion,
         &initial(3),
-        &PlannerSettings::default(),
-        &mut (),
+        Run::default(),
+        &PlannerConfig::default(),
     )
     .unwrap_err();
     assert_eq!(

@@ -16,7 +16,7 @@ use std::cell::Cell;
 use common::paper_system;
 use coop_kinematics::robots;
 use coop_planner::{
-    ArmStepper, Damping, InitialConfiguration, Mode, PlannerSettings, StepView, plan,
+    ArmStepper, Damping, InitialConfiguration, Mode, PlannerConfig, Problem, Run, StepView, plan,
 };
 use coop_se3::{Twist, Vector3};
 
@@ -73,11 +73,10 @@ fn a_thousand_steps_allocate_nothing_in_any_mode() {
         }),
     ];
     for (mode, damping) in Mode::ALL.into_iter().flat_map(|m| damped.map(|d| (m, d))) {
-        let settings = PlannerSettings {
-            steps: 1100,
-            mode,
+        let run = Run { steps: 1100, mode };
+        let config = PlannerConfig {
             damping,
-            ..PlannerSettings::default()
+            ..PlannerConfig::default()
         };
         let (mut at_warm, mut at_end, mut degraded) = (0, 0, 0);
         let mut watch = |view: &StepView<'_>| {
@@ -88,7 +87,12 @@ fn a_thousand_steps_allocate_nothing_in_any_mode() {
                 _ => {}
             }
         };
-        plan(&system, &motion, &initial, &settings, &mut watch).unwrap();
+        let problem = Problem {
+            system: &system,
+            motion: &motion,
+            initial: &initial,
+        };
+        plan(&problem, run, &config, &mut watch).unwrap();
         assert_eq!(
             degraded > 0,
             damping.is_some(),

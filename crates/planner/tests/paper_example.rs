@@ -6,20 +6,46 @@
 mod common;
 
 use common::paper_system;
-use coop_planner::{InitialConfiguration, Mode, PlannerSettings, RunSummary, plan};
+use coop_grasp::CooperativeSystem;
+use coop_planner::{
+    InitialConfiguration, Mode, Motion, PlannerConfig, Problem, Run, RunSummary, StepVisitor, plan,
+};
 use coop_se3::log_se3;
 
 fn run(mode: Mode, steps: usize) -> RunSummary {
     let (system, motion) = paper_system();
     let branch = "right-up-noflip".parse().unwrap();
     let initial = vec![InitialConfiguration::Branch(branch); 3];
-    let settings = PlannerSettings {
-        steps,
-        mode,
+    let config = PlannerConfig {
         duration: 3.0,
-        ..PlannerSettings::default()
+        ..PlannerConfig::default()
     };
-    plan(&system, &motion, &initial, &settings, &mut ()).unwrap()
+    plan_with(
+        &system,
+        &motion,
+        &initial,
+        Run { steps, mode },
+        &config,
+        &mut (),
+    )
+    .unwrap()
+}
+
+/// Plans `motion` for `system` from `initial` with `run` and `config`, feeding `visitor`.
+fn plan_with(
+    system: &CooperativeSystem,
+    motion: &Motion,
+    initial: &[InitialConfiguration],
+    run: Run,
+    config: &PlannerConfig,
+    visitor: &mut impl StepVisitor,
+) -> Result<RunSummary, coop_planner::PlanError> {
+    let problem = Problem {
+        system,
+        motion,
+        initial,
+    };
+    plan(&problem, run, config, visitor)
 }
 
 #[test]
@@ -78,13 +104,15 @@ fn periodic_reinitialisation_restarts_the_open_loop_drift() {
     let branch = "right-up-noflip".parse().unwrap();
     let initial = vec![InitialConfiguration::Branch(branch); 3];
     let with = |reinit_every| {
-        let settings = PlannerSettings {
+        let config = PlannerConfig {
+            reinit_every,
+            ..PlannerConfig::default()
+        };
+        let run = Run {
             steps: 400,
             mode: Mode::OpenLoop,
-            reinit_every,
-            ..PlannerSettings::default()
         };
-        plan(&system, &motion, &initial, &settings, &mut ())
+        plan_with(&system, &motion, &initial, run, &config, &mut ())
     };
     let free = with(None).unwrap().metrics.eps_p;
     let every_10 = with(Some(10)).unwrap().metrics.eps_p;
@@ -114,7 +142,10 @@ fn periodic_reinitialisation_restarts_the_open_loop_drift() {
     assert!(free.last > 1e-4);
     assert!(matches!(
         with(Some(0)),
-        Err(coop_planner::PlanError::Settings(message)) if message.contains("reinit_every")
+        Err(coop_planner::PlanError::InvalidConfig {
+            field: "reinit_every",
+            ..
+        })
     ));
 }
 
@@ -129,13 +160,18 @@ fn the_smallest_n_for_an_eps_p_target_meets_it_and_one_less_does_not() {
         (Mode::OpenLoopRk2, 1e-6),
         (Mode::ClosedLoop, 1e-5),
     ] {
-        let settings = PlannerSettings {
-            mode,
-            ..PlannerSettings::default()
+        let problem = Problem {
+            system: &system,
+            motion: &motion,
+            initial: &initial,
         };
-        let (n, summary) =
-            coop_planner::smallest_steps_for_eps_p(&system, &motion, &initial, &settings, target)
-                .unwrap();
+        let (n, summary) = coop_planner::smallest_steps_for_eps_p(
+            &problem,
+            mode,
+            &PlannerConfig::default(),
+            target,
+        )
+        .unwrap();
         assert!(summary.metrics.eps_p.max <= target, "{mode}: N = {n}");
         assert_eq!(
             summary,
@@ -148,11 +184,16 @@ fn the_smallest_n_for_an_eps_p_target_meets_it_and_one_less_does_not() {
             n - 1
         );
     }
-    let settings = PlannerSettings::default();
+    let config = PlannerConfig::default();
+    let problem = Problem {
+        system: &system,
+        motion: &motion,
+        initial: &initial,
+    };
     for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         assert!(matches!(
-            coop_planner::smallest_steps_for_eps_p(&system, &motion, &initial, &settings, bad),
-            Err(coop_planner::PlanError::Settings(_))
+            coop_planner::smallest_steps_for_eps_p(&problem, Mode::OpenLoop, &config, bad),
+            Err(coop_planner::PlanError::InvalidEpsPTarget { .. })
         ));
     }
 }
@@ -167,15 +208,17 @@ fn speeds_scale_as_one_over_t_f_and_the_fastest_t_f_meets_the_limit() {
     let initial = vec![InitialConfiguration::Branch(branch); 3];
     for profile in TimeScaling::ALL {
         let checked = |duration: f64| {
-            let settings = PlannerSettings {
-                steps: 200,
-                mode: Mode::Newton,
+            let config = PlannerConfig {
                 duration,
                 time_scaling: profile,
-                ..PlannerSettings::default()
+                ..PlannerConfig::default()
+            };
+            let run = Run {
+                steps: 200,
+                mode: Mode::Newton,
             };
             let mut check = LimitCheck::new(&system);
-            plan(&system, &motion, &initial, &settings, &mut check).unwrap();
+            plan_with(&system, &motion, &initial, run, &config, &mut check).unwrap();
             check
         };
         let slow = checked(3.0);
@@ -259,11 +302,13 @@ fn sigma_min_along_the_plan(
     let (system, motion) = paper_system();
     let branch = "right-up-noflip".parse().unwrap();
     let initial = vec![InitialConfiguration::Branch(branch); 3];
-    let settings = PlannerSettings {
+    let config = PlannerConfig {
+        sigma_tolerance,
+        ..PlannerConfig::default()
+    };
+    let run = Run {
         steps,
         mode: Mode::Newton,
-        sigma_tolerance,
-        ..PlannerSettings::default()
     };
     let mut workspaces: Vec<_> = system
         .arms()
@@ -297,7 +342,7 @@ fn sigma_min_along_the_plan(
         }
         previous_q = Some(view.q.to_vec());
     };
-    let summary = plan(&system, &motion, &initial, &settings, &mut check).unwrap();
+    let summary = plan_with(&system, &motion, &initial, run, &config, &mut check).unwrap();
     (shortfall, lowest, summary.sigma_min, exact_count)
 }
 
@@ -346,10 +391,9 @@ fn newtons_predictor_leaves_one_iteration_per_instant_and_lands_on_the_closed_fo
         .map(|a| SphericalWristIk::new(&a.model).unwrap())
         .collect();
     for n in [400, 1000] {
-        let settings = PlannerSettings {
+        let run = Run {
             steps: n,
             mode: Mode::Newton,
-            ..PlannerSettings::default()
         };
         let (mut single, mut farthest) = (0, 0.0f64);
         let mut check = |view: &coop_planner::StepView<'_>| {
@@ -363,7 +407,8 @@ fn newtons_predictor_leaves_one_iteration_per_instant_and_lands_on_the_closed_fo
                 }
             }
         };
-        let summary = plan(&system, &motion, &initial, &settings, &mut check).unwrap();
+        let config = PlannerConfig::default();
+        let summary = plan_with(&system, &motion, &initial, run, &config, &mut check).unwrap();
         println!("N = {n}: {single} instants of one iteration, {farthest:e} rad from the IK");
         // Instant 0 has no iteration, instant 1 starts from q_0 and instant 2 from a line.
         assert!(

@@ -10,8 +10,8 @@ use common::{paper_system, turned};
 use coop_grasp::{CooperativeArm, CooperativeSystem};
 use coop_kinematics::ik::Branch;
 use coop_planner::{
-    InitialConfiguration, Joints, Mode, Motion, PlanCollector, PlanError, PlannerSettings,
-    StepView, plan,
+    InitialConfiguration, Joints, Mode, Motion, PlanCollector, PlanError, PlannerConfig, Problem,
+    Run, StepView, plan,
 };
 use coop_se3::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3, log_se3};
 use proptest::prelude::*;
@@ -76,13 +76,17 @@ fn trajectories(
     steps: usize,
 ) -> Result<Vec<Vec<Joints>>, PlanError> {
     let initial = vec![InitialConfiguration::Branch(branch()); system.len()];
-    let settings = PlannerSettings {
+    let run = Run {
         steps,
         mode: Mode::Newton,
-        ..PlannerSettings::default()
+    };
+    let problem = Problem {
+        system,
+        motion,
+        initial: &initial,
     };
     let mut collector = PlanCollector::default();
-    plan(system, motion, &initial, &settings, &mut collector)?;
+    plan(&problem, run, &PlannerConfig::default(), &mut collector)?;
     Ok(collector
         .into_plan()
         .steps
@@ -104,7 +108,7 @@ proptest! {
     ) {
         let (system, motion) = perturbed(grasp_shift, grasp_turn, lift, axis, angle);
         let initial = vec![InitialConfiguration::Branch(branch()); 3];
-        let settings = PlannerSettings { steps: 30, mode: Mode::Newton, ..PlannerSettings::default() };
+        let run = Run { steps: 30, mode: Mode::Newton };
         let mut worst = 0.0f64;
         let mut check = |view: &StepView<'_>| {
             for i in 0..3 {
@@ -115,7 +119,8 @@ proptest! {
                 }
             }
         };
-        match plan(&system, &motion, &initial, &settings, &mut check) {
+        let problem = Problem { system: &system, motion: &motion, initial: &initial };
+        match plan(&problem, run, &PlannerConfig::default(), &mut check) {
             // A random geometry may leave the workspace (Newton then stops short of the target)
             // or cross a limit: that is a typed error, not a rigidity violation.
             Err(
@@ -123,6 +128,8 @@ proptest! {
                 | PlanError::JointLimit { .. }
                 | PlanError::InitialOutsideLimits { .. }
                 | PlanError::Singular { .. }
+                | PlanError::StepFailed { .. }
+                | PlanError::NonFiniteJacobian { .. }
                 | PlanError::NotConverged { .. },
             ) => {
                 prop_assume!(false);

@@ -1,0 +1,130 @@
+//! How a plan hands out its instants: the [`StepView`] of each, the [`StepVisitor`] that
+//! receives them, and [`PlanCollector`], the visitor that keeps them all in a [`Plan`].
+
+use coop_metrics::StepMetrics;
+use coop_se3::Isometry3;
+
+use crate::arm::Joints;
+
+/// The state at one instant, handed to a [`StepVisitor`].
+#[derive(Clone, Copy, Debug)]
+pub struct StepView<'a> {
+    /// Instant index k, 0..=N (beyond N when [`crate::Damping`] slowed the motion).
+    pub step: usize,
+    /// Time `t = k t_f / N` (s): instants are evenly spaced in time.
+    pub t: f64,
+    /// Normalised path parameter `tau` (`k / N` under the linear profile without damping).
+    pub tau: f64,
+    /// Every arm's configuration.
+    pub q: &'a [Joints],
+    /// Every arm's actual tool pose in the world.
+    pub world_from_tool: &'a [Isometry3<f64>],
+    /// The desired master grasp frame at this instant.
+    pub desired_world_from_master_grasp: &'a Isometry3<f64>,
+    /// Errors at this instant.
+    pub metrics: StepMetrics,
+    /// Each arm's smallest singular value of the body Jacobian where the step that led here
+    /// started (at step 0: at the initial configuration): exact at step 0, wherever it comes
+    /// within twice `min_sigma` (twice the damping onset when damping is on), and with
+    /// `sigma_tolerance = 0`; elsewhere a proved lower bound at most `sigma_tolerance` (relative)
+    /// below the exact value (an `L D L^T` certificate carried by Weyl's inequality,
+    /// `conditioning.rs`).
+    pub sigma_min: &'a [f64],
+    /// Newton iterations used to reach this instant (the largest over the arms, those from a
+    /// dropped prediction included; 1 for the closed-loop mode, 0 for open-loop and at step 0).
+    pub iterations: usize,
+    /// The step that reached this instant was damped and slowed ([`crate::Damping`]).
+    pub degraded: bool,
+}
+
+/// Receives every instant of a plan.
+pub trait StepVisitor {
+    /// Called once per instant, in order, from step 0 to step N.
+    fn visit(&mut self, step: &StepView<'_>);
+}
+
+/// `()` discards every instant: for runs where only the [`crate::RunSummary`] matters.
+impl StepVisitor for () {
+    fn visit(&mut self, _: &StepView<'_>) {}
+}
+
+/// Two visitors at once, `a` first: e.g. an output writer and a [`crate::LimitCheck`].
+impl<A: StepVisitor, B: StepVisitor> StepVisitor for (A, B) {
+    fn visit(&mut self, step: &StepView<'_>) {
+        self.0.visit(step);
+        self.1.visit(step);
+    }
+}
+
+impl<F: FnMut(&StepView<'_>)> StepVisitor for F {
+    fn visit(&mut self, step: &StepView<'_>) {
+        self(step)
+    }
+}
+
+/// One stored instant of a [`Plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanStep {
+    /// Time (s).
+    pub t: f64,
+    /// Every arm's configuration.
+    pub q: Vec<Joints>,
+    /// Errors.
+    pub metrics: StepMetrics,
+    /// Every arm's `sigma_min`.
+    pub sigma_min: Vec<f64>,
+}
+
+/// A whole plan, kept in memory.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Plan {
+    /// Instants 0..=N.
+    pub steps: Vec<PlanStep>,
+}
+
+impl Plan {
+    /// Joint-rate estimates `(q_{k+1} - q_k) / dt` of arm `arm` for each segment (N of them).
+    #[track_caller]
+    pub fn joint_rates(&self, arm: usize) -> Vec<Joints> {
+        self.steps
+            .windows(2)
+            .map(|w| {
+                let dt = w[1].t - w[0].t;
+                w[1].q[arm]
+                    .iter()
+                    .zip(&w[0].q[arm])
+                    .map(|(b, a)| (b - a) / dt)
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// A [`StepVisitor`] that stores every instant into a [`Plan`].
+#[derive(Clone, Debug, Default)]
+pub struct PlanCollector {
+    plan: Plan,
+}
+
+impl PlanCollector {
+    /// The plan collected so far.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The plan, by value.
+    pub fn into_plan(self) -> Plan {
+        self.plan
+    }
+}
+
+impl StepVisitor for PlanCollector {
+    fn visit(&mut self, step: &StepView<'_>) {
+        self.plan.steps.push(PlanStep {
+            t: step.t,
+            q: step.q.to_vec(),
+            metrics: step.metrics,
+            sigma_min: step.sigma_min.to_vec(),
+        });
+    }
+}
