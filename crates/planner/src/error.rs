@@ -6,7 +6,7 @@ use std::fmt;
 use coop_kinematics::ik::{Branch, IkError};
 use coop_kinematics::{JointVectorError, StepError};
 
-use crate::arm::MAX_JOINTS;
+use crate::joints::MAX_JOINTS;
 
 /// Why a plan failed: what, which arm, which step, and the figure.
 ///

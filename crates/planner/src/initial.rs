@@ -6,9 +6,9 @@ use coop_kinematics::ik::{Branch, IkError, IkSettings, SphericalWristIk};
 use coop_kinematics::{ArmModel, ArmWorkspace};
 use coop_se3::Isometry3;
 
-use crate::arm::Joints;
 use crate::config::PlannerConfig;
 use crate::error::{InitialError, PlanError};
+use crate::joints::Joints;
 
 /// How an arm's initial configuration is found (Step 0).
 #[derive(Clone, Debug, PartialEq)]

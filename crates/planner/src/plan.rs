@@ -2,10 +2,10 @@
 
 use coop_grasp::CooperativeSystem;
 
-use crate::arm::MAX_JOINTS;
 use crate::config::{self, PlannerConfig, Run};
 use crate::error::PlanError;
 use crate::initial::initial_configurations;
+use crate::joints::MAX_JOINTS;
 use crate::path::Instants;
 use crate::problem::Problem;
 use crate::stepper::SystemStepper;

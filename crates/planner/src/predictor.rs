@@ -17,7 +17,7 @@
 //! Progress, not the instant's index, is the abscissa, so slowed (damped) steps, which advance
 //! by less than one segment, keep the extrapolation right.
 
-use crate::arm::Joints;
+use crate::joints::Joints;
 
 /// The last three instants' joint values of every arm and their progress values.
 #[derive(Clone, Debug)]

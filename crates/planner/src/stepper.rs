@@ -7,11 +7,12 @@ use coop_kinematics::ik::SphericalWristIk;
 use coop_metrics::{MetricsSummary, MetricsTable, StepMetrics};
 use coop_se3::{Isometry3, Twist};
 
-use crate::arm::{ArmStepper, Joints};
+use crate::arm::ArmStepper;
 use crate::conditioning::ConditioningCounts;
 use crate::config::{PlannerConfig, Run};
 use crate::error::PlanError;
 use crate::initial::reinitialised;
+use crate::joints::Joints;
 use crate::mode::Mode;
 use crate::path::Segment;
 use crate::predictor::{JointPredictor, Weights};

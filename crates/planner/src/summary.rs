@@ -4,8 +4,8 @@
 use coop_metrics::MetricsSummary;
 use coop_se3::Isometry3;
 
-use crate::arm::Joints;
 use crate::conditioning::ConditioningCounts;
+use crate::joints::Joints;
 
 /// What a run reports at its end.
 #[derive(Clone, Debug, PartialEq)]

@@ -13,7 +13,7 @@ use std::str::FromStr;
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::JointLimits;
 
-use crate::arm::{Joints, MAX_JOINTS};
+use crate::joints::{Joints, MAX_JOINTS};
 use crate::visit::{StepView, StepVisitor};
 
 /// The profile `tau = s(u)`, `u = t / t_f`, of a plan: `s(0) = 0`, `s(1) = 1`, increasing.

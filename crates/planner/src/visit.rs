@@ -4,7 +4,7 @@
 use coop_metrics::StepMetrics;
 use coop_se3::Isometry3;
 
-use crate::arm::Joints;
+use crate::joints::Joints;
 
 /// The state at one instant, handed to a [`StepVisitor`].
 #[derive(Clone, Copy, Debug)]
