@@ -6,7 +6,7 @@
 use std::path::Path;
 
 /// The error enums and the files that define them.
-const ENUMS: [(&str, &str); 9] = [
+const ENUMS: [(&str, &str); 10] = [
     ("NotRigid", "crates/se3/src/matrix.rs"),
     ("RobotFileErrorKind", "crates/kinematics/src/load.rs"),
     ("ModelError", "crates/kinematics/src/model.rs"),
@@ -14,7 +14,8 @@ const ENUMS: [(&str, &str); 9] = [
     ("StepError", "crates/kinematics/src/step.rs"),
     ("IkError", "crates/kinematics/src/ik/mod.rs"),
     ("GraspError", "crates/grasp/src/lib.rs"),
-    ("PlanError", "crates/planner/src/lib.rs"),
+    ("PlanError", "crates/planner/src/error.rs"),
+    ("InitialError", "crates/planner/src/error.rs"),
     ("TaskErrorKind", "crates/coop/src/task.rs"),
 ];
 
