@@ -111,8 +111,8 @@ impl<'m> ArmStepper<'m> {
     /// `sigma_min` of the Jacobian at [`ArmStepper::q`]: a certified lower bound at most
     /// `tolerance` (relative, in `[0, 1)`) below the exact value, exact when it comes below
     /// `2 threshold` or with `tolerance = 0` (see `PlannerConfig::sigma_tolerance`).
-    // Every step calls it: left to itself, LLVM stopped inlining it into the plan loop when that
-    // grew, which cost about 40 instructions per arm-step (callgrind).
+    // Inlined: the plan loop calls it at every arm-step, and the cheap Weyl path is a few
+    // dozen operations.
     #[inline]
     pub fn sigma_min(&mut self, tolerance: f64, threshold: f64) -> f64 {
         self.monitor
@@ -260,9 +260,8 @@ impl<'m> ArmStepper<'m> {
     /// [`ArmStepper::step`].
     pub fn step_with_null_space(&mut self, xi_body: &Twist, weight: f64) -> Result<(), StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
-        // Six joints, undamped: eq. (20) in fixed-size arrays, kept in registers (through the
-        // general path's `Joints` the increment went to memory and back in pieces of other
-        // sizes, and the loads stalled).
+        // Six joints, undamped: eq. (20) in fixed-size arrays, so that the increment stays in
+        // registers instead of passing through a `Joints` buffer.
         if self.lambda2 == 0.0
             && let Solver::Square {
                 jacobian,

@@ -37,8 +37,8 @@
 //! default tolerance 0.02) certificates fall on 23 % of the arm-steps at N = 400, 10 % at
 //! N = 1000 and 0.11 % at N = 10^5 (278, 305, 325 in all: roughly one per arm per 1 % of the
 //! path), and the SVD runs only at the start (`RunSummary::conditioning`; the test
-//! `the_conditioning_check_certifies_rarely...` in `tests/paper_example.rs` prints them); an
-//! SVD every few steps made the time per step depend on N.
+//! `the_conditioning_check_certifies_rarely...` in `tests/paper_example.rs` prints them), so the
+//! time per step does not depend on N, as an SVD every few steps would make it.
 
 use coop_se3::{Matrix6, Vector6};
 
@@ -106,8 +106,7 @@ impl SigmaMonitor {
                 return weyl;
             }
             // A new certificate, a sixteenth of the tolerance below the upper bound, so that
-            // Weyl's bound from it lasts for the next steps (a quarter gave 364 certificates
-            // against 305 on the paper example at N = 1000); failing that (v has drifted from
+            // Weyl's bound from it lasts for the next steps; failing that (v has drifted from
             // the smallest direction, as when two singular values come close), the whole
             // tolerance below it, which is still a valid report and far cheaper than an SVD.
             for fraction in [0.0625, 1.0] {

@@ -1,10 +1,9 @@
 //! Newton mode's predictor: each arm's joint path extrapolated through its last three instants.
 //!
-//! Newton's first iterate used to be `q_k`, the configuration of the instant before, whose pose
-//! is one whole segment (about L / N) away from the target; one iteration leaves an error of
-//! order (L / N)^2, two of order (L / N)^4, which at N = 400 is still above the tolerance of
-//! 1e-12 on the paper example, so Newton took 3 iterations there and 2 from N = 1000 on. The
-//! joint path `q(p)` of a six-joint arm tracking a smooth motion is smooth in the progress `p`
+//! Started from `q_k`, the configuration of the instant before, whose pose is one whole segment
+//! (about L / N) away from the target, one Newton iteration leaves an error of order (L / N)^2,
+//! two of order (L / N)^4, which at N = 400 is still above the tolerance of 1e-12 on the paper
+//! example. The joint path `q(p)` of a six-joint arm tracking a smooth motion is smooth in the progress `p`
 //! (an isolated IK root, continued), so the quadratic through `q(p_k-2)`, `q(p_k-1)`, `q(p_k)`
 //! predicts `q(p_k+1)` with an error of order (L / N)^3, and the corrector's first iteration
 //! leaves one of order (L / N)^6: a predictor-corrector scheme of numerical continuation

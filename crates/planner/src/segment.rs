@@ -21,9 +21,8 @@
 //! [`inverse_left_jacobian_coefficient`]), and `Ad(F^-1) [v; w] = [R_F^T (v + w x t_F);
 //! R_F^T w]`. Everything but `dtau` and `theta` is a constant of the motion, and `cos(theta)`,
 //! `sin(theta)` come from `M(tau_k)`'s half turn ([`HalfTurn`]), which the planner keeps from
-//! the instant before: the twist is about 40 floating-point operations (about 100 instructions
-//! an instant by callgrind, where the product of the two poses and a logarithm took about 160),
-//! and it does not wait for `M(tau_k+1)`'s sine and cosine. The arms of an instant share this
+//! the instant before: the twist is about 40 floating-point operations, fewer than the product
+//! of the two poses and a logarithm, and it does not wait for `M(tau_k+1)`'s sine and cosine. The arms of an instant share this
 //! work, so it weighs most on plans of few arms (docs/performance.md, "Linear in m").
 //!
 //! The desired pose of each instant, `G(tau) = W M(tau) F` (W = `world_from_F(0)`, F =
@@ -38,9 +37,8 @@
 //! (`t_F = a_F r + f_perp`, `a_F = r . t_F`, Rodrigues' formula for `R(theta) t_F`). The two
 //! constant quaternions are orthogonal (`<q_W q_F, q_W (0, r) q_F> = <1, (0, r)> = 0`), so `q_G`
 //! is a unit quaternion to rounding. One `sin_cos` of `h` and about 40 operations replace
-//! `M(tau)` and the two products of isometries (about 150 instructions fewer an instant by
-//! callgrind, the command of docs/performance.md), and `(cos h, sin h)` is all the segment's
-//! twist needs of `M(tau_k)`.
+//! `M(tau)` and the two products of isometries, and `(cos h, sin h)` is all the segment's twist
+//! needs of `M(tau_k)`.
 
 use coop_se3::{
     Isometry3, Translation3, Twist, UnitQuaternion, Vector3, inverse_left_jacobian_coefficient,
