@@ -16,6 +16,7 @@ pub type Joints = ArrayVec<f64, MAX_JOINTS>;
 pub(crate) type PaddedJoints = SVector<f64, MAX_JOINTS>;
 
 /// `q + h k`.
+#[inline]
 pub(crate) fn add(q: &[f64], h: f64, k: &[f64]) -> Joints {
     let mut out = joints(k);
     for (o, q) in out.iter_mut().zip(q) {
@@ -25,6 +26,7 @@ pub(crate) fn add(q: &[f64], h: f64, k: &[f64]) -> Joints {
 }
 
 /// `values` as [`Joints`] (a copy of at most [`MAX_JOINTS`] values; callers pass one arm's).
+#[inline]
 pub(crate) fn joints(values: &[f64]) -> Joints {
     let mut out = Joints::new();
     // Never fails: every caller passes at most MAX_JOINTS values (the arm's joints).

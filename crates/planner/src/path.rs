@@ -33,6 +33,7 @@ pub(crate) struct Segment {
 
 impl Segment {
     /// The step was damped and slowed.
+    #[inline]
     pub(crate) fn degraded(&self) -> bool {
         self.damping.is_some()
     }
@@ -98,6 +99,7 @@ impl<'a> Instants<'a> {
 
     /// The next segment, given the smallest `sigma_min` over the arms at its start (which sets
     /// the damping and the slowing, [`Damping`]).
+    #[inline]
     pub(crate) fn next(&mut self, weakest: f64) -> Segment {
         let n = self.steps as f64;
         let damping = self.damping.filter(|d| weakest < d.onset);

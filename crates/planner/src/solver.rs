@@ -31,6 +31,7 @@ pub(crate) enum Solver {
 }
 
 impl Solver {
+    #[inline]
     pub(crate) fn at(model: &ArmModel, ws: &ArmWorkspace) -> Result<Self, StepError> {
         if model.dof() == 6 {
             return Ok(Self::Square {
@@ -47,6 +48,7 @@ impl Solver {
     }
 
     /// The 6 x 6 matrix whose singular values are the Jacobian's.
+    #[inline]
     pub(crate) fn conditioning_matrix(&self) -> &Matrix6<f64> {
         match self {
             Self::Square { jacobian, .. } => jacobian,
@@ -64,6 +66,7 @@ impl Solver {
     /// `dq = J^T (J J^T + lambda^2 I)^-1 rhs`, which minimises
     /// `|J dq - rhs|^2 + lambda^2 |dq|^2`, exists at a singular `J` and keeps `|dq|` below
     /// `|rhs| / (2 lambda)` in the directions the arm is losing.
+    #[inline]
     pub(crate) fn rates(
         &self,
         rhs: &Vector6<f64>,

@@ -148,6 +148,7 @@ impl<'a> SystemStepper<'a> {
     }
 
     /// The instant reached, for the visitor.
+    #[inline]
     pub(crate) fn view(&self) -> StepView<'_> {
         StepView {
             step: self.k,
@@ -166,6 +167,7 @@ impl<'a> SystemStepper<'a> {
     /// Every arm's conditioning at the step's start (the steppers hold FK and the Jacobian at
     /// `q[i]`, from instant 0 or the step before): a singular arm stops the plan, unless
     /// damping is on, which then slows the step for all. Returns the smallest `sigma_min`.
+    #[inline]
     pub(crate) fn conditioning(&mut self) -> Result<f64, PlanError> {
         let config = self.config;
         let mut weakest = (f64::INFINITY, 0);
@@ -198,6 +200,7 @@ impl<'a> SystemStepper<'a> {
     }
 
     /// Steps 3 to 5 for every arm over `segment`, then the instant reached.
+    #[inline]
     pub(crate) fn step(&mut self, segment: &Segment) -> Result<(), PlanError> {
         // Damped steps start Newton from q_k, as without the predictor: their rates follow
         // the damping, not the path.
@@ -224,6 +227,7 @@ impl<'a> SystemStepper<'a> {
     }
 
     /// Damped least squares for an arm below the onset, `lambda^2 = max^2 (1 - s^2)`.
+    #[inline]
     fn set_damping(&mut self, i: usize) {
         if let Some(d) = &self.config.damping {
             let ratio = (self.sigma_min[i] / d.onset).min(1.0);
@@ -243,6 +247,7 @@ impl<'a> SystemStepper<'a> {
     /// Arm `i`'s share of the step in the run's mode: its differential (eq. 14-18), joint
     /// increments (eq. 20) and update (Step 5). Returns the Newton iterations used and the
     /// pose residual a damped Newton step left (0 elsewhere).
+    #[inline]
     fn arm_step(
         &mut self,
         i: usize,
@@ -266,7 +271,12 @@ impl<'a> SystemStepper<'a> {
                     .map(|()| (0, 0.0))
             }
             Mode::OpenLoopRk4 => {
-                let [start, middle, end] = segment.velocities.map(|v| system.tool_twist(i, &v));
+                let [start, middle, end] = &segment.velocities;
+                let (start, middle, end) = (
+                    system.tool_twist(i, start),
+                    system.tool_twist(i, middle),
+                    system.tool_twist(i, end),
+                );
                 stepper
                     .rk4(&start, &middle, &end, h, gain)
                     .map(|()| (0, 0.0))
@@ -349,6 +359,7 @@ impl<'a> SystemStepper<'a> {
     /// Every `reinit_every` instants of an open-loop plan, arm `i` restarts from the IK
     /// solution at its desired pose nearest its configuration, as the paper's conclusion
     /// proposes: the drift restarts from zero.
+    #[inline]
     fn reinitialise(&mut self, i: usize, segment: &Segment) -> Result<(), PlanError> {
         let Some(every) = self.reinit_every else {
             return Ok(());
@@ -376,6 +387,7 @@ impl<'a> SystemStepper<'a> {
     }
 
     /// Arm `i`'s joints at the instant reached stay within their position limits.
+    #[inline]
     fn check_joint_limits(&self, i: usize) -> Result<(), PlanError> {
         if !self.config.check_joint_limits {
             return Ok(());
@@ -397,6 +409,7 @@ impl<'a> SystemStepper<'a> {
     }
 
     /// The instant `segment` reaches: its metrics, and the degraded step when it was one.
+    #[inline]
     fn reach(&mut self, segment: &Segment, iterations: usize, residual_left: f64) {
         self.max_iterations = self.max_iterations.max(iterations);
         if self.mode == Mode::Newton {
