@@ -6,6 +6,7 @@ mod common;
 
 use common::{paper_system, turned};
 use coop_grasp::{CooperativeArm, CooperativeSystem};
+use coop_kinematics::ik::IkError;
 use coop_planner::{
     InitialConfiguration, InitialError, Mode, Motion, PlanError, PlannerConfig, Problem, Run,
     RunSummary, plan,
@@ -62,6 +63,18 @@ fn a_grasp_out_of_reach_at_t0_names_the_arm() {
         "{error}"
     );
     assert!(error.to_string().contains("out of reach"), "{error}");
+    // The IK's error is kept, typed, as the cause.
+    assert!(
+        matches!(
+            &error,
+            PlanError::Unreachable {
+                source: InitialError::Ik(IkError::Unreachable { .. }),
+                ..
+            }
+        ),
+        "{error:?}"
+    );
+    assert!(std::error::Error::source(&error).is_some());
 }
 
 #[test]
