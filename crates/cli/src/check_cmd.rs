@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::bail;
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
-use coop::planner::{LimitCheck, Mode, TimeScaling};
+use coop::planner::{LimitCheck, Mode, PlannerConfig, Run, TimeScaling};
 use coop::task::load_task;
 
 use crate::stdout::print;
@@ -35,13 +35,13 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let mut task = load_task(&args.task)?;
     if let Some(profile) = args.profile {
-        task.settings.time_scaling = profile;
+        task.config.time_scaling = profile;
     }
     if let Some(duration) = args.duration {
         if !(duration.is_finite() && duration > 0.0) {
             bail!("--duration: t_f must be a positive number of seconds, got {duration}");
         }
-        task.duration = duration;
+        task.config.duration = duration;
     }
     let n = match args.steps {
         Some(n) if (1..=coop::planner::MAX_STEPS).contains(&n) => n,
@@ -52,12 +52,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let mut text = String::new();
     let mut violations = Vec::new();
     for mode in modes {
-        let mut settings = task.settings(n, mode);
-        // The check reports a position limit crossed with its instant instead of stopping.
-        settings.check_joint_limits = false;
+        let config = PlannerConfig {
+            // The check reports a position limit crossed with its instant instead of stopping.
+            check_joint_limits: false,
+            ..task.config
+        };
         // A check of its own, so that a failed plan still shows the instants it reached.
         let mut check = LimitCheck::new(&task.system);
-        let result = task.plan_with(&settings, &mut check);
+        let result = task.plan_with(Run { steps: n, mode }, &config, &mut check);
         // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
         // the grasp is out of reach) is reported with the limit crossed first: the table shows
         // the plan up to the failure.
@@ -72,7 +74,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         };
         text += &format!(
             "{mode}, N = {n}, t_f = {} s, {} profile:\n",
-            settings.duration, settings.time_scaling
+            config.duration, config.time_scaling
         );
         let mut table = Table::new();
         table.load_style(UTF8_FULL_CONDENSED);

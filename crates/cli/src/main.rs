@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
-use coop::kinematics::{ArmModel, ChainSelection, load_robot};
+use coop::kinematics::{ArmModel, ChainSelection, RobotFileErrorKind, load_robot};
 
 mod check_cmd;
 mod ik_cmd;
@@ -123,7 +123,18 @@ impl RobotArgs {
             base_link: self.base.clone(),
             tip_link: self.tip.clone(),
         };
-        Ok(load_robot(&self.file, &chain)?)
+        load_robot(&self.file, &chain).map_err(|e| {
+            // The library names the field; on the command line it is an option.
+            let option = match e.kind {
+                RobotFileErrorKind::SeveralRoots { .. } => Some("--base LINK"),
+                RobotFileErrorKind::SeveralLeaves { .. } => Some("--tip LINK"),
+                _ => None,
+            };
+            match option {
+                Some(option) => anyhow::anyhow!("{e}; on the command line: {option}"),
+                None => e.into(),
+            }
+        })
     }
 }
 

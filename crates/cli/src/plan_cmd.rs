@@ -11,7 +11,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 use coop::batch;
 use coop::files::remove_stale_temporaries;
-use coop::planner::{Mode, RunSummary, StepView, StepVisitor, TimeScaling};
+use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
 use coop::task::{Task, load_task};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -89,7 +89,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     }
     let mut task = load_task(&args.task)?;
     if let Some(profile) = args.profile {
-        task.settings.time_scaling = profile;
+        task.config.time_scaling = profile;
     }
     if args.master.as_deref() == Some("auto") {
         task = auto_master(task)?;
@@ -131,10 +131,9 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
             let mut list = Vec::with_capacity(modes.len());
             for &mode in &modes {
                 let (n, summary) = coop::planner::smallest_steps_for_eps_p(
-                    &task.system,
-                    &task.motion,
-                    &task.initial,
-                    &task.settings(1, mode),
+                    &task.problem(),
+                    mode,
+                    &task.config,
                     target,
                 )
                 .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
@@ -348,7 +347,7 @@ fn run_one(
     bar: &ProgressBar,
 ) -> anyhow::Result<RunJson> {
     let mut progress = Progress { bar, pending: 0 };
-    let mut settings = task.settings(n, mode);
+    let mut config = task.config;
     let start = Instant::now();
     if fastest {
         // The joint path does not depend on t_f: one plan at the task's t_f gives the speeds
@@ -356,9 +355,9 @@ fn run_one(
         let run = task
             .plan(n, mode)
             .map_err(|e| run_error(task, mode, n, &e))?;
-        settings.duration = run
+        config.duration = run
             .limits
-            .fastest_duration(settings.duration)
+            .fastest_duration(config.duration)
             .with_context(|| {
                 format!(
                     "--fastest: no joint of any arm of task {} has a speed or acceleration limit \
@@ -370,7 +369,7 @@ fn run_one(
     let result = match out {
         Some(dir) => {
             let mut visitor = (CsvWriter::create(dir, task, n, mode)?, progress);
-            let result = task.plan_with(&settings, &mut visitor);
+            let result = task.plan_with(Run { steps: n, mode }, &config, &mut visitor);
             if result.is_ok() {
                 visitor.0.commit()?;
             } else {
@@ -378,7 +377,7 @@ fn run_one(
             }
             result
         }
-        None => task.plan_with(&settings, &mut progress),
+        None => task.plan_with(Run { steps: n, mode }, &config, &mut progress),
     };
     let elapsed = start.elapsed().as_secs_f64();
     let run = result.map_err(|e| run_error(task, mode, n, &e))?;
@@ -413,7 +412,7 @@ fn run_one(
                 newton_residual: d.residual,
             })
             .collect(),
-        profile: settings.time_scaling.to_string(),
+        profile: config.time_scaling.to_string(),
         within_limits: check.first_violation().is_none(),
         first_violation: check.first_violation().map(|v| task.describe_violation(v)),
         peak_speed_ratio,

@@ -202,7 +202,7 @@ pub fn write_task_json(
             world_from_object: o.world_from_object.as_ref().map(matrix_rows),
             size: o.size,
         }),
-        t_f: task.duration,
+        t_f: task.config.duration,
         steps: steps.to_vec(),
         modes: modes.iter().map(|m| m.to_string()).collect(),
     };

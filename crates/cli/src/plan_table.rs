@@ -25,7 +25,7 @@ pub fn title(task: &Task) -> String {
         task.name,
         task.source.display(),
         names.join(", "),
-        task.duration
+        task.config.duration
     )
 }
 

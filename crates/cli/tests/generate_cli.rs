@@ -12,7 +12,7 @@ use common::*;
 use std::time::Instant;
 
 use coop::generate::{check_ring, ring_task};
-use coop::planner::{Mode, plan};
+use coop::planner::Mode;
 use coop::task::Task;
 
 fn ring(arms: usize) -> Task {
@@ -30,15 +30,10 @@ fn ring_tasks_plan_in_every_mode_for_2_to_64_arms() {
         let task = ring(m);
         assert_eq!(task.system.len(), m);
         for mode in [Mode::OpenLoop, Mode::ClosedLoop, Mode::Newton] {
-            let settings = task.settings(20, mode);
-            let summary = plan(
-                &task.system,
-                &task.motion,
-                &task.initial,
-                &settings,
-                &mut (),
-            )
-            .unwrap_or_else(|e| panic!("m = {m}, {mode}: {e}"));
+            let summary = task
+                .plan(20, mode)
+                .unwrap_or_else(|e| panic!("m = {m}, {mode}: {e}"))
+                .summary;
             assert_eq!(summary.sigma_min.len(), m);
             assert!(
                 summary.sigma_min.iter().all(|&s| s > 0.02),
@@ -124,15 +119,7 @@ fn generate_writes_the_file_and_the_robot_path_relative_to_it() {
     assert!(text.contains("--radius 1.6"), "{text}");
     let task = coop::task::load_task(&out).unwrap();
     assert_eq!(task.system.len(), 3);
-    let settings = task.settings(20, Mode::Newton);
-    plan(
-        &task.system,
-        &task.motion,
-        &task.initial,
-        &settings,
-        &mut (),
-    )
-    .unwrap();
+    task.plan(20, Mode::Newton).unwrap();
 }
 
 #[test]

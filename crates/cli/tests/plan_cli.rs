@@ -323,7 +323,7 @@ fn bad_command_lines_are_refused() {
 
 #[test]
 fn every_bad_task_is_refused_with_its_expected_message() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs");
+    let dir = Path::new(REPO).join("crates/coop/tests/bad_inputs");
     let mut count = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();

@@ -31,9 +31,9 @@ fn distance_from_the_middle(task: &Task, q: &[coop::planner::Joints]) -> f64 {
 }
 
 fn run(task: &Task, mode: Mode, n: usize, gain: f64) -> (RunSummary, PlanCollector, LimitCheck) {
-    let mut settings = task.settings(n, mode);
-    settings.null_space_gain = gain;
-    plan_and_check(task, &settings)
+    let mut task = task.clone();
+    task.config.null_space_gain = gain;
+    plan_and_check(&task, n, mode)
 }
 
 #[test]
@@ -69,7 +69,7 @@ fn two_pandas_carry_the_tray_exactly_within_their_limits() {
 fn the_null_space_term_keeps_the_joints_nearer_the_middle() {
     let task = tray();
     let n = 400;
-    let gain = coop::planner::PlannerSettings::default().null_space_gain;
+    let gain = coop::planner::PlannerConfig::default().null_space_gain;
     let (with, with_plan, _) = run(&task, Mode::Newton, n, gain);
     let (without, without_plan, _) = run(&task, Mode::Newton, n, 0.0);
     // Both track the same tool poses (the null space does not move the tools).

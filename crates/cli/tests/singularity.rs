@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use coop::planner::{Mode, PlanError, plan};
+use coop::planner::{Mode, PlanError};
 use coop::task::Task;
 
 fn wrist() -> Task {
@@ -19,16 +19,9 @@ fn wrist() -> Task {
 #[test]
 fn without_damping_the_plan_stops_with_the_singularity_error() {
     let mut task = wrist();
-    assert!(task.settings.damping.is_some(), "the task asks for damping");
-    task.settings.damping = None;
-    let error = plan(
-        &task.system,
-        &task.motion,
-        &task.initial,
-        &task.settings(400, Mode::Newton),
-        &mut (),
-    )
-    .unwrap_err();
+    assert!(task.config.damping.is_some(), "the task asks for damping");
+    task.config.damping = None;
+    let error = task.plan(400, Mode::Newton).unwrap_err();
     match error {
         // Half way: q5 = 0 at step 200 of 400. Newton's predicted start for that instant is
         // on the singularity to working precision; its solve fails, the restart from q_199
@@ -50,8 +43,7 @@ fn without_damping_the_plan_stops_with_the_singularity_error() {
 fn damped_least_squares_carry_both_arms_through_q5_0() {
     let task = wrist();
     for n in [400, 1000] {
-        let settings = task.settings(n, Mode::Newton);
-        let (summary, collector, check) = plan_and_check(&task, &settings);
+        let (summary, collector, check) = plan_and_check(&task, n, Mode::Newton);
         let steps = &collector.plan().steps;
         // The acceptance figure: every instant outside the degraded steps within 1e-9 m.
         assert!(
@@ -84,7 +76,7 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
         // within their limits (the largest below 20 % of a limit).
         assert_eq!(summary.steps_taken + 1, steps.len());
         assert!(summary.steps_taken > n);
-        assert!(summary.duration > settings.duration);
+        assert!(summary.duration > task.config.duration);
         let master_end = summary.final_world_from_master_grasp.translation.vector;
         let desired_end = task.motion.world_from_master_grasp(1.0).translation.vector;
         assert!((master_end - desired_end).norm() < 1e-9);
@@ -113,7 +105,7 @@ fn damped_least_squares_carry_both_arms_through_q5_0() {
         // Where sigma_min sets the damping and the slowing (below twice the onset) it is the
         // exact value, not a certified bound whose jumps would reach the joint accelerations.
         // Step k reports each arm's sigma_min where the step began, at step k - 1's q.
-        let onset = settings.damping.unwrap().onset;
+        let onset = task.config.damping.unwrap().onset;
         let mut compared = 0;
         for (before, step) in steps.iter().zip(&steps[1..]) {
             for (i, arm) in task.system.arms().iter().enumerate() {

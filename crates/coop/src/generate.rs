@@ -12,16 +12,15 @@
 //!
 //! ```
 //! use coop::generate::ring_task;
-//! use coop::planner::{Mode, plan};
+//! use coop::planner::Mode;
 //! use coop::task::Task;
 //!
 //! let text = ring_task(8, None).unwrap();
 //! let tasks = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks"); // robots at ../robots
 //! let task = Task::from_toml_str(&text, tasks.as_ref()).unwrap();
 //! assert_eq!(task.system.len(), 8);
-//! let settings = task.settings(20, Mode::Newton);
-//! let summary = plan(&task.system, &task.motion, &task.initial, &settings, &mut ()).unwrap();
-//! assert!(summary.metrics.eps_p.max <= 1e-9);
+//! let run = task.plan(20, Mode::Newton).unwrap();
+//! assert!(run.summary.metrics.eps_p.max <= 1e-9);
 //! ```
 
 use std::f64::consts::PI;

@@ -10,7 +10,7 @@
 //! number of threads (there is no randomness to seed).
 
 use coop_grasp::CooperativeSystem;
-use coop_planner::{LimitCheck, Mode, plan};
+use coop_planner::{LimitCheck, Mode, PlannerConfig, Problem, Run, plan};
 use coop_se3::{Isometry3, UnitQuaternion};
 
 use crate::task::Task;
@@ -304,11 +304,21 @@ pub fn evaluate(
         Ok(system) => system,
         Err(e) => return infeasible(e.to_string()),
     };
-    let mut settings = task.settings(steps, Mode::Newton);
-    // The check below reports limits crossed with their instant; the planner need not stop.
-    settings.check_joint_limits = false;
+    let config = PlannerConfig {
+        // The check below reports limits crossed with their instant; the planner need not stop.
+        check_joint_limits: false,
+        ..task.config
+    };
     let mut check = LimitCheck::new(&system);
-    match plan(&system, &task.motion, &task.initial, &settings, &mut check) {
+    let problem = Problem {
+        system: &system,
+        ..task.problem()
+    };
+    let run = Run {
+        steps,
+        mode: Mode::Newton,
+    };
+    match plan(&problem, run, &config, &mut check) {
         Err(e) => infeasible(e.to_string()),
         Ok(summary) => Evaluation {
             values: values.clone(),

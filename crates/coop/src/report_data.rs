@@ -79,7 +79,7 @@ pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
     // A plan slowed near a singularity (`singularity = "damped"`) takes more than N steps:
     // learn how many first (a plan takes milliseconds), so that the curves, the snapshots and
     // the animation cover all of it. A failure shows in the run below.
-    let total = match task.settings.damping {
+    let total = match task.config.damping {
         Some(_) => task.plan(n, mode).map_or(n, |run| run.summary.steps_taken),
         None => n,
     };

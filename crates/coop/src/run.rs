@@ -11,7 +11,7 @@
 //! ```
 
 use coop_planner::{
-    LimitCheck, LimitKind, Mode, PlanError, PlannerSettings, RunSummary, StepView, StepVisitor,
+    LimitCheck, LimitKind, Mode, PlanError, PlannerConfig, Run, RunSummary, StepView, StepVisitor,
     Violation, plan,
 };
 
@@ -61,10 +61,10 @@ impl Task {
         mode: Mode,
         visitor: &mut V,
     ) -> Result<TaskRun, PlanError> {
-        self.plan_with(&self.settings(steps, mode), visitor)
+        self.plan_with(Run { steps, mode }, &self.config, visitor)
     }
 
-    /// As [`Task::plan_visited`], under `settings` in place of the task's own (for example a
+    /// As [`Task::plan_visited`], under `config` in place of the task's own (for example a
     /// shorter duration).
     ///
     /// # Errors
@@ -72,17 +72,12 @@ impl Task {
     /// As [`Task::plan`].
     pub fn plan_with<V: StepVisitor>(
         &self,
-        settings: &PlannerSettings,
+        run: Run,
+        config: &PlannerConfig,
         visitor: &mut V,
     ) -> Result<TaskRun, PlanError> {
         let mut both = (Lend(visitor), LimitCheck::new(&self.system));
-        let summary = plan(
-            &self.system,
-            &self.motion,
-            &self.initial,
-            settings,
-            &mut both,
-        )?;
+        let summary = plan(&self.problem(), run, config, &mut both)?;
         Ok(TaskRun {
             summary,
             limits: both.1,

@@ -9,7 +9,6 @@
 
 use std::path::{Path, PathBuf};
 
-use coop::planner::plan;
 use coop::task::{TaskErrorKind, load_task};
 
 /// The variant name at the start of a `Debug` rendering: `Field { .. }` -> `Field`.
@@ -39,14 +38,7 @@ fn first_error(path: &Path) -> Option<(String, String)> {
     };
     for &mode in &task.modes {
         for &n in &task.steps {
-            let settings = task.settings(n, mode);
-            if let Err(e) = plan(
-                &task.system,
-                &task.motion,
-                &task.initial,
-                &settings,
-                &mut (),
-            ) {
+            if let Err(e) = task.plan(n, mode) {
                 return Some((format!("Plan::{}", variant(&e)), e.to_string()));
             }
         }

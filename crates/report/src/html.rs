@@ -217,8 +217,8 @@ fn summary_tables(task: &Task) -> String {
     let _ = write!(
         html,
         "<p>t_f = {} s, {} time profile; object: {}.</p>",
-        task.duration,
-        task.settings.time_scaling,
+        task.config.duration,
+        task.config.time_scaling,
         escape(&object)
     );
     html

@@ -101,16 +101,17 @@ pub fn repo_task(name: &str) -> coop::task::Task {
     coop::task::load_task(&Path::new(REPO).join("tasks").join(format!("{name}.toml"))).unwrap()
 }
 
-/// Plans `task` with `settings` into a collector, with the limit check of `coop plan`.
+/// Plans `task` for `steps` in `mode` into a collector, with the limit check of `coop plan`.
 pub fn plan_and_check(
     task: &coop::task::Task,
-    settings: &coop::planner::PlannerSettings,
+    steps: usize,
+    mode: coop::planner::Mode,
 ) -> (
     coop::planner::RunSummary,
     coop::planner::PlanCollector,
     coop::planner::LimitCheck,
 ) {
     let mut collector = coop::planner::PlanCollector::default();
-    let run = task.plan_with(settings, &mut collector).unwrap();
+    let run = task.plan_visited(steps, mode, &mut collector).unwrap();
     (run.summary, collector, run.limits)
 }

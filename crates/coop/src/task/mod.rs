@@ -18,15 +18,14 @@
 //!
 //! ```
 //! use coop::task::Task;
-//! use coop::planner::{Mode, plan};
+//! use coop::planner::Mode;
 //!
 //! // The paper's Sec. 4 example, embedded in the library (robots included).
 //! let task = Task::paper_example().unwrap();
 //! assert_eq!(task.system.len(), 3);
 //! assert_eq!(task.steps, [40, 400, 1000]);
-//! let settings = task.settings(40, Mode::Newton);
-//! let summary = plan(&task.system, &task.motion, &task.initial, &settings, &mut ()).unwrap();
-//! assert!(summary.metrics.eps_p.max <= 1e-9);
+//! let run = task.plan(40, Mode::Newton).unwrap();
+//! assert!(run.summary.metrics.eps_p.max <= 1e-9);
 //! ```
 //!
 //! The files of this module, in the order a file is read: `load` (text and size), `file` (the

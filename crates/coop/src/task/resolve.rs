@@ -75,8 +75,7 @@ pub(super) fn resolve(
         initial: resolved.initial,
         steps: runs.steps,
         modes: runs.modes,
-        duration: runs.duration,
-        settings,
+        config: settings,
         arms: resolved.task_arms,
         object,
     })

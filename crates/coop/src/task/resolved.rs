@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use coop_grasp::CooperativeSystem;
 use coop_kinematics::ChainSelection;
-use coop_planner::{InitialConfiguration, Mode, Motion, PlannerSettings};
+use coop_planner::{InitialConfiguration, Mode, Motion, PlannerConfig, Problem};
 use coop_se3::Isometry3;
 
 use super::error::TaskError;
@@ -106,11 +106,9 @@ pub struct Task {
     pub steps: Vec<usize>,
     /// Modes to run.
     pub modes: Vec<Mode>,
-    /// `t_f` (s).
-    pub duration: f64,
-    /// Planner settings: the defaults with the task's `[planner]` values (steps and mode are
-    /// set per run by [`Task::settings`]).
-    pub settings: PlannerSettings,
+    /// The planner's configuration: the defaults with the task's `t_f` (`duration`), profile
+    /// and `[planner]` values; N and the mode are given per run ([`Task::plan`]).
+    pub config: PlannerConfig,
     /// Per arm: robot file and tool.
     pub arms: Vec<TaskArm>,
     /// The object, if the task has an `[object]` table.
@@ -118,13 +116,12 @@ pub struct Task {
 }
 
 impl Task {
-    /// The planner settings of one run: the task's settings with `steps` and `mode`.
-    pub fn settings(&self, steps: usize, mode: Mode) -> PlannerSettings {
-        PlannerSettings {
-            steps,
-            mode,
-            duration: self.duration,
-            ..self.settings
+    /// What the planner plans: the cooperative system, the motion and Step 0's configurations.
+    pub fn problem(&self) -> Problem<'_> {
+        Problem {
+            system: &self.system,
+            motion: &self.motion,
+            initial: &self.initial,
         }
     }
 

@@ -1,6 +1,6 @@
 //! The `[planner]` table: the planner's settings, each checked against its allowed range.
 
-use coop_planner::{Damping, MAX_NEWTON_ITERATIONS, MAX_STEPS, PlannerSettings};
+use coop_planner::{Damping, MAX_NEWTON_ITERATIONS, MAX_STEPS, PlannerConfig};
 
 use super::check::finite;
 use super::error::{Kind, field_error};
@@ -10,10 +10,10 @@ use super::file::PlannerSection;
 pub(super) fn planner_settings(
     planner: &PlannerSection,
     duration: f64,
-) -> Result<PlannerSettings, Kind> {
-    let mut settings = PlannerSettings {
+) -> Result<PlannerConfig, Kind> {
+    let mut settings = PlannerConfig {
         duration,
-        ..PlannerSettings::default()
+        ..PlannerConfig::default()
     };
     if let Some(v) = positive("planner.newton_tolerance", planner.newton_tolerance, false)? {
         settings.newton_tolerance = v;

@@ -72,7 +72,7 @@ fn the_paper_task_file_is_the_paper_example_in_code() {
         );
     }
     assert_eq!(task.steps, [40, 400, 1000]);
-    assert_eq!(task.duration, 3.0);
+    assert_eq!(task.config.duration, 3.0);
     let branch: Branch = "right-up-noflip".parse().unwrap();
     assert!(
         task.initial
