@@ -15,7 +15,9 @@ fn error_enums(repo: &Path) -> Vec<(String, String)> {
         .map(|e| e.unwrap().path().join("src"))
         .collect();
     while let Some(dir) = dirs.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
         for entry in entries {
             let path = entry.unwrap().path();
             if path.is_dir() {

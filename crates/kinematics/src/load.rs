@@ -439,7 +439,8 @@ fn joint_row(i: usize, j: &JointSection, length_scale: f64) -> Result<DhJoint, R
             message: "a prismatic joint's limits are lengths: use lower/upper/velocity/acceleration, not *_deg".into(),
         });
     }
-    let alpha = angle_of(&at, "alpha", j.alpha, j.alpha_deg)?.ok_or_else(|| missing(&at, "alpha"))?;
+    let alpha =
+        angle_of(&at, "alpha", j.alpha, j.alpha_deg)?.ok_or_else(|| missing(&at, "alpha"))?;
     let theta = angle_of(&at, "theta", j.theta, j.theta_deg)?.unwrap_or(0.0);
     let a = finite(format!("{at}.a"), j.a * length_scale)?;
     let d = finite(format!("{at}.d"), j.d * length_scale)?;

@@ -6,8 +6,8 @@ use coop_kinematics::{
 };
 use coop_se3::{Matrix6, Vector3, Vector6};
 
-use coop_kinematics::linalg::HouseholderQr;
 use crate::joints::{Joints, MAX_JOINTS, PaddedJoints, joints};
+use coop_kinematics::linalg::HouseholderQr;
 
 /// How joint rates come from a tool twist at the current configuration.
 // One per arm, so the size does not matter; boxing the larger variant would allocate at every

@@ -1,29 +1,15 @@
 //! The SVG figures of a report: Fig. 7 (eps_p), eps_o, sigma_min, Fig. 6 (snapshots) and each
-//! arm's joints against their limits, and [`write_report`], which writes them with the page.
+//! arm's joints against their limits.
 
 use std::path::Path;
 
-use coop::planner::Mode;
-use coop::report_data::{FLOOR, Series, arm_geometry, grasp_from_object, record, workspaces};
+use coop::report_data::{FLOOR, Series, arm_geometry, grasp_from_object, workspaces};
 use coop::se3::Vector3;
 use coop::task::Task;
 use nalgebra::Point3;
 use plotters::prelude::*;
 
-use crate::ReportError;
-
-/// The figures `coop report` writes, besides one `joints-arm<i>.svg` per arm.
-pub const FIGURES: [&str; 4] = [
-    "fig7-eps-p.svg",
-    "eps-o.svg",
-    "sigma-min.svg",
-    "fig6-snapshots.svg",
-];
-
-/// The self-contained page `coop report` writes beside the figures.
-pub const REPORT_HTML: &str = "report.html";
-
-/// The most instants in report.html's animation: longer runs are sampled evenly (each frame is
+use crate::{FIGURES, ReportError};
 
 const COLOURS: [RGBColor; 8] = [
     RGBColor(200, 30, 30),
@@ -153,49 +139,13 @@ fn figure(
 /// base and the tool marked) and the object (the box of the task's `[object] size`, or the
 /// polygon of the grasp points without one) at each snapshot instant, overlaid in one oblique
 /// view, the early instants light and the late ones dark, each labelled with its time.
-fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> Result<(), ReportError> {
-    let mut workspaces = workspaces(task);
-    let object = grasp_from_object(task, series);
-    let mut shots = Vec::new();
-    for (t, q, grasp) in &series.snapshots {
-        let arms: Vec<_> = arm_geometry(task, &mut workspaces, q)?
-            .into_iter()
-            .map(|(points, _)| points)
-            .collect();
-        let outline: Vec<Vector3<f64>> = match &object {
-            Some((grasp_from_object, size)) => {
-                let pose = grasp * grasp_from_object;
-                let (a, b, c) = (size[0] / 2.0, size[1] / 2.0, size[2] / 2.0);
-                // The box's top face, then its bottom face, as closed loops.
-                [c, -c]
-                    .iter()
-                    .flat_map(|&z| {
-                        [(-a, -b), (a, -b), (a, b), (-a, b), (-a, -b)]
-                            .map(|(x, y)| (pose * Point3::new(x, y, z)).coords)
-                    })
-                    .collect()
-            }
-            None => {
-                let mut corners: Vec<_> = arms.iter().map(|p| p[p.len() - 1]).collect();
-                corners.push(corners[0]);
-                corners
-            }
-        };
-        shots.push((*t, arms, outline));
-    }
-    let all = shots
-        .iter()
-        .flat_map(|(_, arms, outline)| arms.iter().flatten().chain(outline.iter()));
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in all {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    // Equal scales on the three axes: a cube around the scene.
-    let half = (0..3).map(|k| hi[k] - lo[k]).fold(0.1f64, f64::max) / 2.0 * 1.05;
-    let centre: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
+pub(crate) fn snapshots_figure(
+    path: &Path,
+    task: &Task,
+    series: &Series,
+) -> Result<(), ReportError> {
+    let shots = snapshots(task, series)?;
+    let (centre, half) = cube(&shots);
     let range = |k: usize| (centre[k] - half)..(centre[k] + half);
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
@@ -274,48 +224,65 @@ fn snapshots_figure(path: &Path, task: &Task, series: &Series) -> Result<(), Rep
     })
 }
 
-/// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
-/// `png` (refusing to replace figures already there unless `force`); returns a line naming them. `coop plan --report`
-/// calls it with the plan's own task (after `--master`, `--profile`).
-pub fn write_report(
-    task: &Task,
-    steps: &[usize],
-    modes: &[Mode],
-    dir: &Path,
-    png: bool,
-    force: bool,
-) -> Result<String, ReportError> {
-    let m = task.system.len();
-    let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
-    names.extend((1..=m).map(|i| format!("joints-arm{i}.svg")));
-    if png {
-        let pngs: Vec<String> = names.iter().map(|n| n.replace(".svg", ".png")).collect();
-        names.extend(pngs);
+/// One instant of Fig. 6: its time, each arm's polyline (base, joint origins, tool), and the
+/// object's outline.
+type Shot = (f64, Vec<Vec<Vector3<f64>>>, Vec<Vector3<f64>>);
+
+/// The snapshots of `series` as drawn: each arm's polyline and the object's outline (the box's
+/// top and bottom faces, or without a box the polygon of the tool points).
+fn snapshots(task: &Task, series: &Series) -> Result<Vec<Shot>, ReportError> {
+    let mut workspaces = workspaces(task);
+    let object = grasp_from_object(task, series);
+    let mut shots = Vec::new();
+    for (t, q, grasp) in &series.snapshots {
+        let arms: Vec<_> = arm_geometry(task, &mut workspaces, q)?
+            .into_iter()
+            .map(|(points, _)| points)
+            .collect();
+        let outline: Vec<Vector3<f64>> = match &object {
+            Some((grasp_from_object, size)) => {
+                let pose = grasp * grasp_from_object;
+                let (a, b, c) = (size[0] / 2.0, size[1] / 2.0, size[2] / 2.0);
+                // The box's top face, then its bottom face, as closed loops.
+                [c, -c]
+                    .iter()
+                    .flat_map(|&z| {
+                        [(-a, -b), (a, -b), (a, b), (-a, b), (-a, -b)]
+                            .map(|(x, y)| (pose * Point3::new(x, y, z)).coords)
+                    })
+                    .collect()
+            }
+            None => {
+                let mut corners: Vec<_> = arms.iter().map(|p| p[p.len() - 1]).collect();
+                corners.push(corners[0]);
+                corners
+            }
+        };
+        shots.push((*t, arms, outline));
     }
-    names.push(REPORT_HTML.to_owned());
-    let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
-    if !force && !existing.is_empty() {
-        return Err(ReportError::Exists {
-            dir: dir.to_owned(),
-            names: existing.into_iter().cloned().collect(),
-        });
-    }
-    std::fs::create_dir_all(dir).map_err(|source| ReportError::CreateDir {
-        dir: dir.to_owned(),
-        source,
-    })?;
-    let mut runs = Vec::new();
-    for &mode in modes {
-        for &n in steps {
-            let series = record(task, n, mode).map_err(|source| ReportError::Plan {
-                task: task.name.clone(),
-                mode,
-                steps: n,
-                source,
-            })?;
-            runs.push(series);
+    Ok(shots)
+}
+
+/// The centre and half side of a cube around every point of `shots`: equal scales on the three
+/// axes.
+fn cube(shots: &[Shot]) -> (Vec<f64>, f64) {
+    let all = shots
+        .iter()
+        .flat_map(|(_, arms, outline)| arms.iter().flatten().chain(outline.iter()));
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in all {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
         }
     }
+    let half = (0..3).map(|k| hi[k] - lo[k]).fold(0.1f64, f64::max) / 2.0 * 1.05;
+    let centre: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
+    (centre, half)
+}
+
+/// Fig. 7 (eps_p) and the eps_o figure: one curve per run.
+pub(crate) fn error_figures(task: &Task, runs: &[Series], dir: &Path) -> Result<(), ReportError> {
     let curves = |values: fn(&Series) -> &Vec<f64>| -> Vec<Curve<'_>> {
         runs.iter()
             .map(|s| {
@@ -324,9 +291,8 @@ pub fn write_report(
             })
             .collect()
     };
-    let out = |name: &str| dir.join(name);
     figure(
-        &out(FIGURES[0]),
+        &dir.join(FIGURES[0]),
         &format!("{}: relative positioning error eps_p (Fig. 7)", task.name),
         "eps_p (mm)",
         true,
@@ -334,17 +300,17 @@ pub fn write_report(
         &[],
     )?;
     figure(
-        &out(FIGURES[1]),
+        &dir.join(FIGURES[1]),
         &format!("{}: relative orientation error eps_o", task.name),
         "eps_o (deg)",
         true,
         &curves(|s| &s.eps_o_deg),
         &[],
-    )?;
-    // The joints and sigma_min of the last run (the last mode, the largest N given last).
-    let Some(last) = runs.last() else {
-        return Err(ReportError::NoRuns);
-    };
+    )
+}
+
+/// Each arm's smallest singular value along `last`.
+pub(crate) fn sigma_figure(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
     let sigma_curves: Vec<Curve<'_>> = task
         .arms
         .iter()
@@ -357,7 +323,7 @@ pub fn write_report(
         })
         .collect();
     figure(
-        &out(FIGURES[2]),
+        &dir.join(FIGURES[2]),
         &format!(
             "{}: smallest singular value of each arm ({})",
             task.name, last.label
@@ -366,8 +332,12 @@ pub fn write_report(
         false,
         &sigma_curves,
         &[],
-    )?;
-    snapshots_figure(&out(FIGURES[3]), task, last)?;
+    )
+}
+
+/// `joints-arm<i>.svg`: each arm's joints along `last`, with their finite limits dashed in the
+/// joint's colour.
+pub(crate) fn joint_figures(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
     for (i, arm) in task.system.arms().iter().enumerate() {
         let joint_names: Vec<String> = (1..=arm.model.dof()).map(|j| format!("q{j}")).collect();
         let curves: Vec<Curve<'_>> = joint_names
@@ -383,7 +353,6 @@ pub fn write_report(
                 (name.as_str(), points)
             })
             .collect();
-        // Each joint's finite limits, dashed in the joint's colour.
         let lines: Vec<(String, f64, usize)> = arm
             .model
             .joints()
@@ -397,7 +366,7 @@ pub fn write_report(
             })
             .collect();
         figure(
-            &out(&format!("joints-arm{}.svg", i + 1)),
+            &dir.join(format!("joints-arm{}.svg", i + 1)),
             &format!(
                 "{}: joints of arm {} ({}) with their limits",
                 task.name, arm.name, last.label
@@ -408,18 +377,5 @@ pub fn write_report(
             &lines,
         )?;
     }
-    let svgs: Vec<&String> = names.iter().filter(|n| n.ends_with(".svg")).collect();
-    crate::html::write(task, &runs, dir, &svgs)?;
-    if png {
-        for svg in &svgs {
-            let file = dir.join(svg);
-            crate::png::rasterise(&file, &file.with_extension("png"))?;
-        }
-    }
-    Ok(format!(
-        "wrote {} files to {}: {}\n",
-        names.len(),
-        dir.display(),
-        names.join(", ")
-    ))
+    Ok(())
 }

@@ -11,7 +11,19 @@ mod error;
 mod figures;
 mod html;
 mod png;
+mod write;
 
 pub use error::ReportError;
-pub use figures::{FIGURES, REPORT_HTML, write_report};
 pub use png::rasterise;
+pub use write::write_report;
+
+/// The figures a report writes, besides one `joints-arm<i>.svg` per arm.
+pub const FIGURES: [&str; 4] = [
+    "fig7-eps-p.svg",
+    "eps-o.svg",
+    "sigma-min.svg",
+    "fig6-snapshots.svg",
+];
+
+/// The self-contained page a report writes beside the figures.
+pub const REPORT_HTML: &str = "report.html";

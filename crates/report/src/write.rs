@@ -1,0 +1,88 @@
+//! [`write_report`]: every figure and the page of a task's runs, into one directory.
+
+use std::path::Path;
+
+use coop::planner::Mode;
+use coop::report_data::{Series, record};
+use coop::task::Task;
+
+use crate::figures::{error_figures, joint_figures, sigma_figure, snapshots_figure};
+use crate::{FIGURES, REPORT_HTML, ReportError};
+
+/// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
+/// `png` (refusing to replace figures already there unless `force`); returns a line naming them. `coop plan --report`
+/// calls it with the plan's own task (after `--master`, `--profile`).
+pub fn write_report(
+    task: &Task,
+    steps: &[usize],
+    modes: &[Mode],
+    dir: &Path,
+    png: bool,
+    force: bool,
+) -> Result<String, ReportError> {
+    let names = file_names(task, png);
+    let existing: Vec<&String> = names.iter().filter(|n| dir.join(n).exists()).collect();
+    if !force && !existing.is_empty() {
+        return Err(ReportError::Exists {
+            dir: dir.to_owned(),
+            names: existing.into_iter().cloned().collect(),
+        });
+    }
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::CreateDir {
+        dir: dir.to_owned(),
+        source,
+    })?;
+    let runs = record_runs(task, steps, modes)?;
+    error_figures(task, &runs, dir)?;
+    // The joints, sigma_min and Fig. 6 of the last run (the last mode, the largest N given last).
+    let Some(last) = runs.last() else {
+        return Err(ReportError::NoRuns);
+    };
+    sigma_figure(task, last, dir)?;
+    snapshots_figure(&dir.join(FIGURES[3]), task, last)?;
+    joint_figures(task, last, dir)?;
+    let svgs: Vec<&String> = names.iter().filter(|n| n.ends_with(".svg")).collect();
+    crate::html::write(task, &runs, dir, &svgs)?;
+    if png {
+        for svg in &svgs {
+            let file = dir.join(svg);
+            crate::png::rasterise(&file, &file.with_extension("png"))?;
+        }
+    }
+    Ok(format!(
+        "wrote {} files to {}: {}\n",
+        names.len(),
+        dir.display(),
+        names.join(", ")
+    ))
+}
+
+/// The files a report writes: the figures, one joint figure per arm, their PNGs with `png`,
+/// and the page.
+fn file_names(task: &Task, png: bool) -> Vec<String> {
+    let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
+    names.extend((1..=task.system.len()).map(|i| format!("joints-arm{i}.svg")));
+    if png {
+        let pngs: Vec<String> = names.iter().map(|n| n.replace(".svg", ".png")).collect();
+        names.extend(pngs);
+    }
+    names.push(REPORT_HTML.to_owned());
+    names
+}
+
+/// Every (mode, N) run of the report, in that order, recorded for the figures.
+fn record_runs(task: &Task, steps: &[usize], modes: &[Mode]) -> Result<Vec<Series>, ReportError> {
+    let mut runs = Vec::new();
+    for &mode in modes {
+        for &n in steps {
+            let series = record(task, n, mode).map_err(|source| ReportError::Plan {
+                task: task.name.clone(),
+                mode,
+                steps: n,
+                source,
+            })?;
+            runs.push(series);
+        }
+    }
+    Ok(runs)
+}
