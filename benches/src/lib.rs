@@ -12,38 +12,8 @@
 
 #![deny(missing_docs)]
 
-/// SplitMix64 (Steele, Lea and Flood, 2014): a 64-bit generator with one word of state, good
-/// enough for test inputs and identical on every platform.
-#[derive(Clone, Debug)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// A generator started from `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self { state: seed }
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// A uniform number in `[0, 1)` (53 random bits).
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// A uniform number in `[lower, upper)`.
-    pub fn uniform(&mut self, lower: f64, upper: f64) -> f64 {
-        lower + (upper - lower) * self.next_f64()
-    }
-}
+/// The workspace's one seeded generator (SplitMix64), shared with the tests.
+pub use coop_testkit::SplitMix64;
 
 /// Seeded joint configurations.
 pub mod fixtures {
@@ -133,7 +103,7 @@ pub mod paths {
     pub const SEED: u64 = 0x00C0_0FEE;
     /// See [`CONFIGURATIONS`].
     pub const SIGMA_MIN: f64 = 0.05;
-    /// The planner's defaults (`PlannerSettings`): the accuracy of `sigma_min` and the
+    /// The planner's defaults (`PlannerConfig`): the accuracy of `sigma_min` and the
     /// singularity threshold.
     pub const SIGMA_TOLERANCE: f64 = 0.02;
     /// See [`SIGMA_TOLERANCE`].
@@ -233,7 +203,7 @@ pub mod paths {
 
         #[test]
         fn the_benches_use_the_planners_default_conditioning_settings() {
-            let defaults = coop_planner::PlannerSettings::default();
+            let defaults = coop_planner::PlannerConfig::default();
             assert_eq!(SIGMA_TOLERANCE, defaults.sigma_tolerance);
             assert_eq!(MIN_SIGMA, defaults.min_sigma);
         }
@@ -252,7 +222,7 @@ pub mod paths {
 /// and one whole plan of it: the fixture of the plan benches and of the step-count sweep.
 pub mod paper {
     use coop::task::Task;
-    use coop_planner::{Mode, PlanError, RunSummary, plan};
+    use coop_planner::{Mode, PlanError, Run, RunSummary, plan};
 
     /// The largest N of the plan benches and of the sweep.
     pub const SWEEP_LARGEST: usize = 100_000;
@@ -271,14 +241,7 @@ pub mod paper {
 
     /// One whole plan of `task` with `steps` steps in `mode`, visiting nothing.
     pub fn plan_once(task: &Task, steps: usize, mode: Mode) -> Result<RunSummary, PlanError> {
-        let settings = task.settings(steps, mode);
-        plan(
-            &task.system,
-            &task.motion,
-            &task.initial,
-            &settings,
-            &mut (),
-        )
+        plan(&task.problem(), Run { steps, mode }, &task.config, &mut ())
     }
 }
 
@@ -309,7 +272,7 @@ pub mod ring {
         let text = coop::generate::ring_task(arms, None).map_err(|e| e.to_string())?;
         let tasks = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tasks");
         let mut task = Task::from_toml_str(&text, &tasks).map_err(|e| e.to_string())?;
-        task.settings.metric_pairs = pairs;
+        task.config.metric_pairs = pairs;
         Ok(task)
     }
 

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use coop::task::{RobotFiles, Task};
-use coop_planner::{Mode, plan};
+use coop_planner::{Mode, PlannerConfig, Run, plan};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -23,15 +23,17 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     let steps = task.steps.first().copied().unwrap_or(1).min(8);
+    let config = PlannerConfig {
+        newton_max_iterations: task.config.newton_max_iterations.min(8),
+        ..task.config
+    };
     for mode in Mode::ALL {
-        let mut settings = task.settings(steps, mode);
-        settings.newton_max_iterations = settings.newton_max_iterations.min(8);
         let mut visitor = |step: &coop_planner::StepView<'_>| {
             assert!(step.t.is_finite());
             assert!(step.q.iter().flatten().all(|x| x.is_finite()), "non-finite q");
             assert!(step.metrics.eps_p.is_finite() && step.metrics.eps_o.is_finite());
         };
-        match plan(&task.system, &task.motion, &task.initial, &settings, &mut visitor) {
+        match plan(&task.problem(), Run { steps, mode }, &config, &mut visitor) {
             Ok(summary) => assert!(summary.metrics.eps_p.max.is_finite()),
             Err(e) => {
                 let _ = e.to_string();

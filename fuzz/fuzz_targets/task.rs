@@ -14,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
     };
     match Task::from_toml_str_with(text, Path::new("<fuzz>"), Path::new("tasks"), RobotFiles::Embedded) {
         Ok(task) => {
-            assert!(task.duration.is_finite() && task.duration > 0.0);
+            assert!(task.config.duration.is_finite() && task.config.duration > 0.0);
             assert!(task.system.len() >= 2);
             assert!(!task.steps.is_empty() && task.steps.iter().all(|&n| n >= 1));
         }

@@ -44,7 +44,7 @@ use std::path::{Path, PathBuf};
 
 use coop::task::Task;
 use coop_bench::{paper, ring};
-use coop_planner::{MetricPairs, Mode, StepView, StepVisitor, plan};
+use coop_planner::{MetricPairs, Mode, Run, StepView, StepVisitor, plan};
 use plotters::prelude::SeriesLabelPosition;
 
 use config::{EPS_FLOOR, RING_ARMS, RING_MODES, RING_REPETITIONS, RING_STEPS, SWEEP};
@@ -87,10 +87,9 @@ fn paper_rows(task: &Task) -> Result<Vec<Row>, Box<dyn Error>> {
     for &(steps, _, mode) in &cells {
         let mut count = IterationCount::default();
         let summary = plan(
-            &task.system,
-            &task.motion,
-            &task.initial,
-            &task.settings(steps, mode),
+            &task.problem(),
+            Run { steps, mode },
+            &task.config,
             &mut count,
         )?;
         untimed.push((summary.metrics.eps_p.max, count.per_instant()));
@@ -250,10 +249,9 @@ mod tests {
         let count = |mode: Mode| {
             let mut count = IterationCount::default();
             plan(
-                &task.system,
-                &task.motion,
-                &task.initial,
-                &task.settings(40, mode),
+                &task.problem(),
+                Run { steps: 40, mode },
+                &task.config,
                 &mut count,
             )
             .unwrap();
@@ -261,7 +259,7 @@ mod tests {
         };
         let (instants, newton) = count(Mode::Newton);
         assert_eq!(instants, 40);
-        let cap = task.settings(40, Mode::Newton).newton_max_iterations as f64;
+        let cap = task.config.newton_max_iterations as f64;
         assert!(newton > 1.0 && newton <= cap, "{newton}");
         assert_eq!(count(Mode::OpenLoop).1, 0.0);
     }

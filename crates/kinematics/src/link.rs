@@ -350,15 +350,16 @@ mod tests {
 
     use super::{Affine, Link, LinkRotation};
 
-    /// A little generator for test poses (xorshift64*).
-    struct Rng(u64);
+    /// Test poses from the workspace's seeded generator.
+    struct Rng(coop_testkit::SplitMix64);
 
     impl Rng {
+        fn new(seed: u64) -> Self {
+            Self(coop_testkit::SplitMix64::new(seed))
+        }
+
         fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+            self.0.next_f64()
         }
 
         fn pose(&mut self) -> Isometry3<f64> {
@@ -416,7 +417,7 @@ mod tests {
             assert!((exact - r.to_rotation_matrix().into_inner()).amax() < 1e-15);
             assert!((exact.determinant() - 1.0).abs() == 0.0);
         }
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for _ in 0..100 {
             let link = Link::from_isometry(&rng.pose());
             assert!(matches!(link.rotation, LinkRotation::General(_)));
@@ -430,7 +431,7 @@ mod tests {
 
     #[test]
     fn the_hot_loop_products_equal_the_general_product_to_rounding() {
-        let mut rng = Rng(11);
+        let mut rng = Rng::new(11);
         let mut links: Vec<Link> = (0..50).map(|_| Link::from_isometry(&rng.pose())).collect();
         for r in quarter_turn_rotations() {
             let pose = Isometry3::from_parts(rng.pose().translation, r);
@@ -455,7 +456,7 @@ mod tests {
     fn signed_axes_only_move_and_negate_columns() {
         // Exact: with the signs folded into sine and cosine, a quarter-turn link changes no
         // digit of the general product with the exact signed permutation matrix.
-        let mut rng = Rng(5);
+        let mut rng = Rng::new(5);
         for r in quarter_turn_rotations() {
             let link = Link::from_isometry(&Isometry3::from_parts(Translation3::identity(), r));
             let frame = Affine::from_isometry(&rng.pose());

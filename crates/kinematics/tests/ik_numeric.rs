@@ -20,7 +20,7 @@ fn converges_from_seeds_near_a_solution() {
         for _ in 0..200 {
             let goal = random_q(&model, &mut rng);
             let target = model.forward_kinematics(&mut ws, &goal).unwrap();
-            let mut q: Vec<f64> = goal.iter().map(|g| g + rng.range(-0.1, 0.1)).collect();
+            let mut q: Vec<f64> = goal.iter().map(|g| g + rng.uniform(-0.1, 0.1)).collect();
             let settings = IkSettings {
                 respect_limits: false,
                 ..IkSettings::default()

@@ -140,7 +140,7 @@ fn standard_and_modified_dh_follow_their_textbook_products() {
         let model = coop_kinematics::arm_from_dh_toml_str(&text).unwrap();
         let mut ws = ArmWorkspace::new(&model);
         for _ in 0..100 {
-            let q: Vec<f64> = (0..4).map(|_| rng.range(-2.0, 2.0)).collect();
+            let q: Vec<f64> = (0..4).map(|_| rng.uniform(-2.0, 2.0)).collect();
             let mut expected = Matrix4::identity();
             for (k, (kind, a, alpha, d, theta)) in rows.iter().enumerate() {
                 let (theta, d) = if *kind == "revolute" {

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::time::Duration;
 
 use coop::task::Task;
-use coop_planner::{Mode, plan};
+use coop_planner::{Mode, PlannerConfig, Run, plan};
 
 use crate::config::{LOOSER_TOLERANCES, TOLERANCE_REPETITIONS, TOLERANCE_STEPS};
 use crate::timing::{SAMPLE_WINDOW, Timing, interleaved_timings, ns_per_arm_step, spread};
@@ -21,27 +21,22 @@ use crate::timing::{SAMPLE_WINDOW, Timing, interleaved_timings, ns_per_arm_step,
 /// what the default tolerance costs the spread.
 pub fn table(task: &Task) -> Result<String, Box<dyn Error>> {
     let arms = task.system.len();
-    let own = task
-        .settings(TOLERANCE_STEPS[0], Mode::OpenLoop)
-        .sigma_tolerance;
+    let own = task.config.sigma_tolerance;
     let cells: Vec<(f64, usize)> = std::iter::once(own)
         .chain(LOOSER_TOLERANCES)
         .flat_map(|tolerance| TOLERANCE_STEPS.map(|steps| (tolerance, steps)))
         .collect();
-    let settings = |&(tolerance, steps): &(f64, usize)| {
-        let mut settings = task.settings(steps, Mode::OpenLoop);
-        settings.sigma_tolerance = tolerance;
-        settings
+    let run = |&(_, steps): &(f64, usize)| Run {
+        steps,
+        mode: Mode::OpenLoop,
+    };
+    let config = |&(tolerance, _): &(f64, usize)| PlannerConfig {
+        sigma_tolerance: tolerance,
+        ..task.config
     };
     let mut certificates = Vec::with_capacity(cells.len());
     for cell in &cells {
-        let summary = plan(
-            &task.system,
-            &task.motion,
-            &task.initial,
-            &settings(cell),
-            &mut (),
-        )?;
+        let summary = plan(&task.problem(), run(cell), &config(cell), &mut ())?;
         certificates.push(summary.conditioning.certificates);
     }
     let times = interleaved_timings(
@@ -49,13 +44,7 @@ pub fn table(task: &Task) -> Result<String, Box<dyn Error>> {
         |_| TOLERANCE_REPETITIONS,
         SAMPLE_WINDOW,
         |cell| {
-            std::hint::black_box(plan(
-                &task.system,
-                &task.motion,
-                &task.initial,
-                &settings(cell),
-                &mut (),
-            )?);
+            std::hint::black_box(plan(&task.problem(), run(cell), &config(cell), &mut ())?);
             Ok(())
         },
     )?;

@@ -312,15 +312,8 @@ mod tests {
     /// (with a threshold of `eps` on the cosine, some of them would rotate for ever).
     #[test]
     fn converges_on_many_seeded_matrices() {
-        let mut state = 0x5eed_5eedu64;
-        let mut uniform = move || {
-            // SplitMix64.
-            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = coop_testkit::SplitMix64::new(0x5eed_5eed);
+        let mut uniform = move || rng.next_f64();
         for n in 0..200_000 {
             let entries: [f64; 36] = std::array::from_fn(|_| 2.0 * uniform() - 1.0);
             let grade: [f64; 6] =

@@ -126,13 +126,8 @@ mod tests {
 
     #[test]
     fn sines_and_cosines_agree_with_libm_to_an_ulp() {
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = coop_testkit::SplitMix64::new(0x2545_F491_4F6C_DD1D);
+        let mut next = || rng.next_f64();
         let mut angles: Vec<f64> = (0..200_000).map(|_| (next() - 0.5) * 20.0).collect();
         angles.extend((0..20_000).map(|_| (next() - 0.5) * 2.0 * sincos::LIMIT));
         // Multiples of pi/4 and their neighbours (reduction and quadrant boundaries).

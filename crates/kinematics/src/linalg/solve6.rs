@@ -193,16 +193,10 @@ mod tests {
         assert_eq!(solve6(&a, &Vector6::repeat(1.0)), Err(Singular::NonFinite));
     }
 
-    /// xorshift64*, uniform in [-1, 1).
+    /// Uniform in [-1, 1), from the workspace's seeded generator.
     fn rng(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state ^= state >> 12;
-            state ^= state << 25;
-            state ^= state >> 27;
-            let bits = state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-            bits as f64 / (1u64 << 52) as f64 - 1.0
-        }
+        let mut rng = coop_testkit::SplitMix64::new(seed);
+        move || rng.uniform(-1.0, 1.0)
     }
 
     #[test]

@@ -4,33 +4,8 @@
 
 use coop_kinematics::{ArmModel, JointKind};
 
-/// SplitMix64 (Steele, Lea and Flood 2014): a tiny seeded generator, so tests are reproducible
-/// without a dependency.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+/// The workspace's one seeded generator.
+pub use coop_testkit::SplitMix64 as Rng;
 
 /// A configuration drawn uniformly within the joint limits (within [-pi, pi] or [-1, 1] m where
 /// a joint is unbounded).
@@ -46,7 +21,7 @@ pub fn random_q(model: &ArmModel, rng: &mut Rng) -> Vec<f64> {
             };
             let lo = j.limits.lower.max(-span);
             let hi = j.limits.upper.min(span);
-            rng.range(lo, hi)
+            rng.uniform(lo, hi)
         })
         .collect()
 }
