@@ -11,11 +11,9 @@
 //! until the last, short, runs.
 //!
 //! The pools of `coop plan --threads` and `coop layout` ([`thread_pool`]) pin each worker to a
-//! CPU of its own. Unpinned, Linux often woke the second worker on the first one's CPU and left
-//! it there for milliseconds while the other CPU idled: on a 2-vCPU machine, a batch of 16 plans
-//! of 21 ms took either 11 ms or 15 to 20 ms from one run to the next, and the CPU each plan ran
-//! on (`sched_getcpu`) showed both workers on one CPU in the slow runs (docs/performance.md,
-//! "Parallel batches").
+//! CPU of its own: left to itself, Linux may wake the second worker on the first one's CPU and
+//! keep it there while the other CPU idles, which on a 2-vCPU machine makes a batch's time vary
+//! by more than a third from one run to the next (docs/performance.md, "Parallel batches").
 
 use coop_planner::Mode;
 use rayon::prelude::*;

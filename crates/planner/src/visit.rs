@@ -128,3 +128,32 @@ impl StepVisitor for PlanCollector {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use coop_metrics::StepMetrics;
+
+    use super::{Plan, PlanStep};
+
+    /// Forward differences of the stored joints over their own time steps, segment by segment.
+    #[test]
+    fn joint_rates_are_the_forward_differences_of_each_arm() {
+        let step = |t: f64, q: [f64; 2]| PlanStep {
+            t,
+            q: vec![q.iter().copied().collect(), q.iter().map(|x| -x).collect()],
+            metrics: StepMetrics::default(),
+            sigma_min: vec![1.0, 1.0],
+        };
+        let plan = Plan {
+            steps: vec![
+                step(0.0, [0.0, 1.0]),
+                step(0.5, [0.25, 1.0]),
+                step(2.0, [1.0, 0.25]),
+            ],
+        };
+        let rates = plan.joint_rates(1);
+        assert_eq!(rates.len(), 2);
+        assert_eq!(rates[0].as_slice(), [-0.5, 0.0]);
+        assert_eq!(rates[1].as_slice(), [-0.5, 0.5]);
+    }
+}

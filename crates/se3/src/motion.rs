@@ -119,3 +119,21 @@ impl MotionDecomposition {
         self.axis.into_inner() * self.angle
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MotionDecomposition;
+    use crate::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+    /// `phi r` is nalgebra's scaled axis of the motion's rotation (an independent log of SO(3)).
+    #[test]
+    fn the_rotation_vector_is_the_scaled_axis_of_the_rotation() {
+        let rotation = UnitQuaternion::from_euler_angles(0.3, -0.5, 1.1);
+        let motion = Isometry3::from_parts(Translation3::new(0.2, -0.1, 0.4), rotation);
+        let decomposition = MotionDecomposition::from_relative(&motion);
+        let difference = decomposition.rotation_vector() - rotation.scaled_axis();
+        assert!(difference.norm() < 1e-14, "{difference}");
+        let none = MotionDecomposition::from_relative(&Isometry3::translation(1.0, 0.0, 0.0));
+        assert_eq!(none.rotation_vector(), Vector3::zeros());
+    }
+}
