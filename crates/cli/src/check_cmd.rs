@@ -8,7 +8,7 @@ use anyhow::bail;
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use coop::planner::{LimitCheck, Mode, PlannerConfig, Run, TimeScaling};
-use coop::task::load_task;
+use coop::task::{Task, load_task};
 
 use crate::stdout::print;
 
@@ -33,16 +33,7 @@ pub struct CheckArgs {
 
 /// Runs `coop check`: prints the tables, fails on a violation.
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
-    let mut task = load_task(&args.task)?;
-    if let Some(profile) = args.profile {
-        task.config.time_scaling = profile;
-    }
-    if let Some(duration) = args.duration {
-        if !(duration.is_finite() && duration > 0.0) {
-            bail!("--duration: t_f must be a positive number of seconds, got {duration}");
-        }
-        task.config.duration = duration;
-    }
+    let task = checked_task(args)?;
     let n = match args.steps {
         Some(n) if (1..=coop::planner::MAX_STEPS).contains(&n) => n,
         Some(n) => bail!("--steps: {}", coop::task::steps_message(n as i128)),
@@ -52,77 +43,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let mut text = String::new();
     let mut violations = Vec::new();
     for mode in modes {
-        let config = PlannerConfig {
-            // The check reports a position limit crossed with its instant instead of stopping.
-            check_joint_limits: false,
-            ..task.config
-        };
-        // A check of its own, so that a failed plan still shows the instants it reached.
-        let mut check = LimitCheck::new(&task.system);
-        let result = task.plan_with(Run { steps: n, mode }, &config, &mut check);
-        // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
-        // the grasp is out of reach) is reported with the limit crossed first: the table shows
-        // the plan up to the failure.
-        let failure = match (result, check.first_violation()) {
-            (Ok(_), _) => None,
-            (Err(e), Some(_)) => Some(e.to_string()),
-            (Err(e), None) => bail!(
-                "task {} ({}), {mode}, N = {n}: {e}",
-                task.name,
-                task.source.display()
-            ),
-        };
-        text += &format!(
-            "{mode}, N = {n}, t_f = {} s, {} profile:\n",
-            config.duration, config.time_scaling
-        );
-        let mut table = Table::new();
-        table.load_style(UTF8_FULL_CONDENSED);
-        table.set_header([
-            "arm",
-            "joint",
-            "range used (°)",
-            "limits (°)",
-            "margin (°)",
-            "peak speed (°/s)",
-            "limit (°/s)",
-            "speed %",
-            "peak accel. (°/s²)",
-            "limit (°/s²)",
-        ]);
-        for (arm, joints) in task.arms.iter().zip(check.joints()) {
-            for (j, joint) in joints.iter().enumerate() {
-                let deg = |x: f64| format!("{:.2}", x.to_degrees());
-                let optional = |x: Option<f64>| x.map_or("-".to_owned(), deg);
-                table.add_row(vec![
-                    arm.name.clone(),
-                    (j + 1).to_string(),
-                    format!("{} .. {}", deg(joint.min), deg(joint.max)),
-                    format!("{} .. {}", deg(joint.limits.lower), deg(joint.limits.upper)),
-                    deg(joint.position_margin()),
-                    deg(joint.peak_speed),
-                    optional(joint.limits.velocity),
-                    joint
-                        .speed_ratio()
-                        .map_or("-".to_owned(), |r| format!("{:.1}", r * 100.0)),
-                    deg(joint.peak_acceleration),
-                    optional(joint.limits.acceleration),
-                ]);
-            }
-        }
-        text += &format!("{table}\n");
-        match check.first_violation() {
-            Some(v) => {
-                let words = task.describe_violation(v);
-                text += &format!("first limit crossed: {words}\n");
-                if let Some(failure) = &failure {
-                    text += &format!("after which the plan stopped: {failure}\n");
-                }
-                text += "\n";
-                violations.push(format!("{mode}, N = {n}: {words}"));
-            }
-            None => text += "every joint within its limits\n\n",
-        }
+        text += &check_mode(&task, n, mode, &mut violations)?;
     }
     print(&text)?;
     if !violations.is_empty() {
@@ -133,4 +54,106 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The task file with --profile and --duration applied.
+fn checked_task(args: &CheckArgs) -> anyhow::Result<Task> {
+    let mut task = load_task(&args.task)?;
+    if let Some(profile) = args.profile {
+        task.config.time_scaling = profile;
+    }
+    if let Some(duration) = args.duration {
+        if !(duration.is_finite() && duration > 0.0) {
+            bail!("--duration: t_f must be a positive number of seconds, got {duration}");
+        }
+        task.config.duration = duration;
+    }
+    Ok(task)
+}
+
+/// Plans `mode` at N = `n` and checks it: the text of its table and verdict, with the first limit
+/// crossed added to `violations`.
+fn check_mode(
+    task: &Task,
+    n: usize,
+    mode: Mode,
+    violations: &mut Vec<String>,
+) -> anyhow::Result<String> {
+    let config = PlannerConfig {
+        // The check reports a position limit crossed with its instant instead of stopping.
+        check_joint_limits: false,
+        ..task.config
+    };
+    // A check of its own, so that a failed plan still shows the instants it reached.
+    let mut check = LimitCheck::new(&task.system);
+    let result = task.plan_with(Run { steps: n, mode }, &config, &mut check);
+    // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
+    // the grasp is out of reach) is reported with the limit crossed first: the table shows
+    // the plan up to the failure.
+    let failure = match (result, check.first_violation()) {
+        (Ok(_), _) => None,
+        (Err(e), Some(_)) => Some(e.to_string()),
+        (Err(e), None) => bail!(
+            "task {} ({}), {mode}, N = {n}: {e}",
+            task.name,
+            task.source.display()
+        ),
+    };
+    let mut text = format!(
+        "{mode}, N = {n}, t_f = {} s, {} profile:\n",
+        config.duration, config.time_scaling
+    );
+    text += &format!("{}\n", limits_table(task, &check));
+    match check.first_violation() {
+        Some(v) => {
+            let words = task.describe_violation(v);
+            text += &format!("first limit crossed: {words}\n");
+            if let Some(failure) = &failure {
+                text += &format!("after which the plan stopped: {failure}\n");
+            }
+            text += "\n";
+            violations.push(format!("{mode}, N = {n}: {words}"));
+        }
+        None => text += "every joint within its limits\n\n",
+    }
+    Ok(text)
+}
+
+/// A row per joint of every arm: the range, speed and acceleration used against the limits.
+fn limits_table(task: &Task, check: &LimitCheck) -> Table {
+    let mut table = Table::new();
+    table.load_style(UTF8_FULL_CONDENSED);
+    table.set_header([
+        "arm",
+        "joint",
+        "range used (°)",
+        "limits (°)",
+        "margin (°)",
+        "peak speed (°/s)",
+        "limit (°/s)",
+        "speed %",
+        "peak accel. (°/s²)",
+        "limit (°/s²)",
+    ]);
+    for (arm, joints) in task.arms.iter().zip(check.joints()) {
+        for (j, joint) in joints.iter().enumerate() {
+            let deg = |x: f64| format!("{:.2}", x.to_degrees());
+            let optional = |x: Option<f64>| x.map_or("-".to_owned(), deg);
+            table.add_row(vec![
+                arm.name.clone(),
+                (j + 1).to_string(),
+                format!("{} .. {}", deg(joint.min), deg(joint.max)),
+                format!("{} .. {}", deg(joint.limits.lower), deg(joint.limits.upper)),
+                deg(joint.position_margin()),
+                deg(joint.peak_speed),
+                optional(joint.limits.velocity),
+                joint
+                    .speed_ratio()
+                    .map_or("-".to_owned(), |r| format!("{:.1}", r * 100.0)),
+                deg(joint.peak_acceleration),
+                optional(joint.limits.acceleration),
+            ]);
+        }
+    }
+    table
 }

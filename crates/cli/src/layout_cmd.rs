@@ -72,6 +72,48 @@ fn current_values(task: &Task, axes: &[LayoutAxis]) -> Vec<f64> {
 pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
     let task = load_task(&args.task)?;
     let axes = layout::parse_grid(&task, &args.grid).map_err(|e| anyhow::anyhow!("--grid: {e}"))?;
+    check_options(args)?;
+    let count = layout::candidate_count(&axes);
+    let bar = progress_bar(count, args.quiet);
+    let search = || layout::search(&task, &axes, args.steps, &|| bar.inc(1));
+    let evaluations = coop::batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+        .context("cannot start the thread pool")?
+        .install(search);
+    bar.finish_and_clear();
+    let own = evaluate_own(&task, &axes, args.steps);
+    let ranking = layout::ranking(&evaluations);
+    let mut text = format!(
+        "task {}: {count} layouts on the grid, {} feasible (newton, N = {}); score = the smallest \
+         sigma_min of any arm along the path\n",
+        task.name,
+        ranking.len(),
+        args.steps
+    );
+    text += &format!(
+        "{}\n",
+        ranking_table(&task, &axes, &evaluations, &ranking, args.top, &own)
+    );
+    text += &comparison(&evaluations, &ranking, &own);
+    if let (Some(file), Some(&best)) = (&args.write, ranking.first()) {
+        let best = &evaluations[best];
+        write_task(
+            &task,
+            &args.task,
+            file,
+            &layout::bases(&task, &axes, &best.values),
+            &args.grid,
+        )?;
+        text += &format!("wrote the best layout to {}\n", file.display());
+    }
+    crate::stdout::print(&text)?;
+    if args.write.is_some() && ranking.is_empty() {
+        bail!("--write: no feasible layout on this grid, nothing written");
+    }
+    Ok(())
+}
+
+/// Checks --steps, and refuses an existing --write file without --force before the search runs.
+fn check_options(args: &LayoutArgs) -> anyhow::Result<()> {
     if !(1..=coop::planner::MAX_STEPS).contains(&args.steps) {
         bail!("--steps: {}", coop::task::steps_message(args.steps as i128));
     }
@@ -84,42 +126,49 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
             file.display()
         );
     }
-    let count = layout::candidate_count(&axes);
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} layouts, {eta} left")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        bar
-    };
-    let search = || layout::search(&task, &axes, args.steps, &|| bar.inc(1));
-    let evaluations = coop::batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
-        .context("cannot start the thread pool")?
-        .install(search);
-    bar.finish_and_clear();
-    let own_values = current_values(&task, &axes);
-    let own = layout::evaluate(
-        &task,
+    Ok(())
+}
+
+/// A progress bar over the `count` candidates on standard error; hidden with `quiet` or when
+/// standard error is not a terminal.
+fn progress_bar(count: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} layouts, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The task's own layout, evaluated as a candidate for comparison.
+fn evaluate_own(task: &Task, axes: &[LayoutAxis], steps: usize) -> Evaluation {
+    let own_values = current_values(task, axes);
+    layout::evaluate(
+        task,
         &task
             .system
             .arms()
             .iter()
             .map(|a| a.world_from_base)
             .collect::<Vec<_>>(),
-        args.steps,
+        steps,
         own_values,
-    );
-    let ranking = layout::ranking(&evaluations);
-    let mut text = format!(
-        "task {}: {count} layouts on the grid, {} feasible (newton, N = {}); score = the smallest \
-         sigma_min of any arm along the path\n",
-        task.name,
-        ranking.len(),
-        args.steps
-    );
+    )
+}
+
+/// The `top` best layouts of `ranking`, then the task's own: the axes' values and the sigma_min
+/// of each arm (or why the layout is infeasible).
+fn ranking_table(
+    task: &Task,
+    axes: &[LayoutAxis],
+    evaluations: &[Evaluation],
+    ranking: &[usize],
+    top: usize,
+    own: &Evaluation,
+) -> Table {
     let mut table = Table::new();
     table.load_style(UTF8_FULL_CONDENSED);
     let mut header = vec!["rank".to_owned()];
@@ -139,39 +188,27 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
         }
         row
     };
-    for (rank, &i) in ranking.iter().take(args.top).enumerate() {
+    for (rank, &i) in ranking.iter().take(top).enumerate() {
         table.add_row(row((rank + 1).to_string(), &evaluations[i]));
     }
-    table.add_row(row("task's own".into(), &own));
-    text += &format!("{table}\n");
+    table.add_row(row("task's own".into(), own));
+    table
+}
+
+/// The line comparing the best layout's score with the task's own.
+fn comparison(evaluations: &[Evaluation], ranking: &[usize], own: &Evaluation) -> String {
     match (ranking.first(), own.score()) {
         (Some(&best), Some(own_score)) => {
             let best_score = evaluations[best].score().unwrap_or(f64::NAN);
-            text += &format!(
+            format!(
                 "best: {:.4} against the task's own {own_score:.4} ({:+.1} %)\n",
                 best_score,
                 (best_score / own_score - 1.0) * 100.0
-            );
+            )
         }
-        (None, _) => text += "no feasible layout on this grid\n",
-        (Some(_), None) => text += "the task's own layout is not feasible\n",
+        (None, _) => "no feasible layout on this grid\n".to_owned(),
+        (Some(_), None) => "the task's own layout is not feasible\n".to_owned(),
     }
-    if let (Some(file), Some(&best)) = (&args.write, ranking.first()) {
-        let best = &evaluations[best];
-        write_task(
-            &task,
-            &args.task,
-            file,
-            &layout::bases(&task, &axes, &best.values),
-            &args.grid,
-        )?;
-        text += &format!("wrote the best layout to {}\n", file.display());
-    }
-    crate::stdout::print(&text)?;
-    if args.write.is_some() && ranking.is_empty() {
-        bail!("--write: no feasible layout on this grid, nothing written");
-    }
-    Ok(())
 }
 
 /// The task file with every arm's `base` replaced by `bases` (robot paths rewritten so that they

@@ -1,7 +1,7 @@
 //! Human tables and JSON for the `coop` command.
 
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
-use coop::kinematics::{ArmModel, ArmWorkspace, JointKind, JointLimits, ModelSource};
+use coop::kinematics::{ArmModel, ArmWorkspace, DhTable, JointKind, JointLimits, ModelSource};
 use coop::se3::Isometry3;
 use serde::Serialize;
 
@@ -77,17 +77,7 @@ fn number(x: f64) -> String {
 /// The model as a table, as Corke's toolbox prints a `DHRobot` (DH files) or the joint origins
 /// (URDF files), followed by the tool pose at q = 0.
 pub fn robot_table(model: &ArmModel) -> String {
-    let kinds: String = model
-        .joints()
-        .iter()
-        .map(|j| {
-            if j.kind == JointKind::Revolute {
-                'R'
-            } else {
-                'P'
-            }
-        })
-        .collect();
+    let kinds = joint_kinds(model);
     let mut out = String::new();
     let mut table = Table::new();
     table.load_style(UTF8_FULL_CONDENSED);
@@ -99,30 +89,7 @@ pub fn robot_table(model: &ArmModel) -> String {
                 model.dof(),
                 dh.convention.as_str()
             );
-            table.set_header(["j", "type", "θ", "d (m)", "a (m)", "α", "q⁻", "q⁺", "q̇ max"]);
-            for (k, row) in dh.joints.iter().enumerate() {
-                let q = format!("q{}", k + 1);
-                let (theta, d) = match row.kind {
-                    JointKind::Revolute if row.theta == 0.0 => (q, number(row.d)),
-                    JointKind::Revolute => (
-                        format!("{q} {:+.1}°", row.theta.to_degrees()),
-                        number(row.d),
-                    ),
-                    JointKind::Prismatic if row.d == 0.0 => (angle_deg(row.theta), q),
-                    JointKind::Prismatic => (angle_deg(row.theta), format!("{q} {:+.4}", row.d)),
-                };
-                table.add_row([
-                    row.name.clone(),
-                    row.kind.as_str().into(),
-                    theta,
-                    d,
-                    number(row.a),
-                    angle_deg(row.alpha),
-                    limit(row.limits.lower, row.kind),
-                    limit(row.limits.upper, row.kind),
-                    velocity(&row.limits, row.kind),
-                ]);
-            }
+            dh_rows(&mut table, dh);
         }
         ModelSource::Urdf {
             base_link,
@@ -134,20 +101,7 @@ pub fn robot_table(model: &ArmModel) -> String {
                 model.dof()
             );
             out += "joint frames: z along the joint axis; origin = pose at q = 0 in the previous joint frame\n";
-            table.set_header(["j", "type", "xyz (m)", "rpy", "q⁻", "q⁺", "q̇ max"]);
-            for joint in model.joints() {
-                let t = joint.previous_from_joint.translation.vector;
-                let (r, p, y) = joint.previous_from_joint.rotation.euler_angles();
-                table.add_row([
-                    joint.name.clone(),
-                    joint.kind.as_str().into(),
-                    format!("{} {} {}", number(t.x), number(t.y), number(t.z)),
-                    format!("{} {} {}", angle_deg(r), angle_deg(p), angle_deg(y)),
-                    limit(joint.limits.lower, joint.kind),
-                    limit(joint.limits.upper, joint.kind),
-                    velocity(&joint.limits, joint.kind),
-                ]);
-            }
+            urdf_rows(&mut table, model);
         }
         _ => {
             out += &format!(
@@ -155,19 +109,97 @@ pub fn robot_table(model: &ArmModel) -> String {
                 model.name(),
                 model.dof()
             );
-            table.set_header(["j", "type", "q⁻", "q⁺"]);
-            for joint in model.joints() {
-                table.add_row([
-                    joint.name.clone(),
-                    joint.kind.as_str().into(),
-                    limit(joint.limits.lower, joint.kind),
-                    limit(joint.limits.upper, joint.kind),
-                ]);
-            }
+            limit_rows(&mut table, model);
         }
     }
     out += &table.to_string();
     out.push('\n');
+    out += &robot_poses(model);
+    if !model.source_note().is_empty() {
+        out += &format!("source: {}\n", model.source_note());
+    }
+    out
+}
+
+/// The joints' kinds as letters, `R` revolute and `P` prismatic (e.g. `RRRRRR`).
+fn joint_kinds(model: &ArmModel) -> String {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            if j.kind == JointKind::Revolute {
+                'R'
+            } else {
+                'P'
+            }
+        })
+        .collect()
+}
+
+/// The header and a row per joint of a DH table: the joint variable shown in θ (revolute) or d
+/// (prismatic), with its offset when there is one.
+fn dh_rows(table: &mut Table, dh: &DhTable) {
+    table.set_header(["j", "type", "θ", "d (m)", "a (m)", "α", "q⁻", "q⁺", "q̇ max"]);
+    for (k, row) in dh.joints.iter().enumerate() {
+        let q = format!("q{}", k + 1);
+        let (theta, d) = match row.kind {
+            JointKind::Revolute if row.theta == 0.0 => (q, number(row.d)),
+            JointKind::Revolute => (
+                format!("{q} {:+.1}°", row.theta.to_degrees()),
+                number(row.d),
+            ),
+            JointKind::Prismatic if row.d == 0.0 => (angle_deg(row.theta), q),
+            JointKind::Prismatic => (angle_deg(row.theta), format!("{q} {:+.4}", row.d)),
+        };
+        table.add_row([
+            row.name.clone(),
+            row.kind.as_str().into(),
+            theta,
+            d,
+            number(row.a),
+            angle_deg(row.alpha),
+            limit(row.limits.lower, row.kind),
+            limit(row.limits.upper, row.kind),
+            velocity(&row.limits, row.kind),
+        ]);
+    }
+}
+
+/// The header and a row per joint of a URDF chain: each joint's origin in the previous joint
+/// frame.
+fn urdf_rows(table: &mut Table, model: &ArmModel) {
+    table.set_header(["j", "type", "xyz (m)", "rpy", "q⁻", "q⁺", "q̇ max"]);
+    for joint in model.joints() {
+        let t = joint.previous_from_joint.translation.vector;
+        let (r, p, y) = joint.previous_from_joint.rotation.euler_angles();
+        table.add_row([
+            joint.name.clone(),
+            joint.kind.as_str().into(),
+            format!("{} {} {}", number(t.x), number(t.y), number(t.z)),
+            format!("{} {} {}", angle_deg(r), angle_deg(p), angle_deg(y)),
+            limit(joint.limits.lower, joint.kind),
+            limit(joint.limits.upper, joint.kind),
+            velocity(&joint.limits, joint.kind),
+        ]);
+    }
+}
+
+/// The header and a row per joint of a model of another source: only the position limits.
+fn limit_rows(table: &mut Table, model: &ArmModel) {
+    table.set_header(["j", "type", "q⁻", "q⁺"]);
+    for joint in model.joints() {
+        table.add_row([
+            joint.name.clone(),
+            joint.kind.as_str().into(),
+            limit(joint.limits.lower, joint.kind),
+            limit(joint.limits.upper, joint.kind),
+        ]);
+    }
+}
+
+/// The lines after the table: the tool (when it is not the flange) and the tool pose at q = 0.
+fn robot_poses(model: &ArmModel) -> String {
+    let mut out = String::new();
     let tool = model.flange_from_tool();
     if *tool != Isometry3::identity() {
         out += &format!("tool (flange_from_tool): {}\n", pose_line(tool));
@@ -175,9 +207,6 @@ pub fn robot_table(model: &ArmModel) -> String {
     let mut ws = ArmWorkspace::new(model);
     if let Ok(home) = model.forward_kinematics(&mut ws, &vec![0.0; model.dof()]) {
         out += &format!("tool at q = 0 (base_from_tool): {}\n", pose_line(&home));
-    }
-    if !model.source_note().is_empty() {
-        out += &format!("source: {}\n", model.source_note());
     }
     out
 }

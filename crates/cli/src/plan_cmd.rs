@@ -81,12 +81,34 @@ pub struct PlanArgs {
 
 /// Runs `coop plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
+    check_options(args)?;
+    let task = planned_task(args)?;
+    let steps = requested_steps(args, &task)?;
+    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
+    let list = run_list(&task, &steps, &modes, args.target_eps_p)?;
+    if let Some(dir) = &args.out {
+        prepare_out(dir, args, &task, &list, &steps, &modes)?;
+    }
+    let runs = run_all(args, &task, &list)?;
+    if let Some(dir) = &args.report {
+        write_report(dir, args, &task, &list, &modes)?;
+    }
+    print_runs(args.json, &task, runs)
+}
+
+/// Refuses the options that only make sense with another one.
+fn check_options(args: &PlanArgs) -> anyhow::Result<()> {
     if args.force && args.out.is_none() && args.report.is_none() {
         bail!("--force: it applies to the files of --out or --report; give one of them");
     }
     if args.png && args.report.is_none() {
         bail!("--png: it applies to the figures of --report; give --report DIR");
     }
+    Ok(())
+}
+
+/// The task file with --profile and --master applied.
+fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
     let mut task = load_task(&args.task)?;
     if let Some(profile) = args.profile {
         task.config.time_scaling = profile;
@@ -104,7 +126,12 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         };
         task = task.with_master(index)?;
     }
-    let steps = match &args.steps {
+    Ok(task)
+}
+
+/// The N of --steps, each checked, or the task's.
+fn requested_steps(args: &PlanArgs, task: &Task) -> anyhow::Result<Vec<usize>> {
+    Ok(match &args.steps {
         Some(steps) => {
             if let Some(&bad) = steps
                 .iter()
@@ -115,99 +142,141 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
             steps.clone()
         }
         None => task.steps.clone(),
-    };
-    let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
-    // (N, mode) of every run: the task's or --steps' N for each mode, or the N found for the
-    // --target-eps-p of each mode.
-    let list: Vec<(usize, Mode)> = match args.target_eps_p {
-        None => modes
+    })
+}
+
+/// (N, mode) of every run: the task's or --steps' N for each mode, or the N found for the
+/// --target-eps-p of each mode.
+fn run_list(
+    task: &Task,
+    steps: &[usize],
+    modes: &[Mode],
+    target_eps_p: Option<f64>,
+) -> anyhow::Result<Vec<(usize, Mode)>> {
+    match target_eps_p {
+        None => Ok(modes
             .iter()
             .flat_map(|&mode| steps.iter().map(move |&n| (n, mode)))
-            .collect(),
-        Some(target) => {
-            if !(target.is_finite() && target > 0.0) {
-                bail!("--target-eps-p: give a positive number of metres, got {target}");
-            }
-            let mut list = Vec::with_capacity(modes.len());
-            for &mode in &modes {
-                let (n, summary) = coop::planner::smallest_steps_for_eps_p(
-                    &task.problem(),
-                    mode,
-                    &task.config,
-                    target,
-                )
-                .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
-                eprintln!(
-                    "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
-                     ({:.3e} m)",
-                    summary.metrics.eps_p.max
-                );
-                list.push((n, mode));
-            }
-            list
-        }
-    };
-    if let Some(dir) = &args.out {
-        // Refuse before anything runs, so an earlier run's results are never half replaced.
-        let mut names = vec!["task.json".to_owned()];
-        for (n, mode) in &list {
-            names.push(format!("trajectory-{mode}-N{n}.csv"));
-            names.push(format!("errors-{mode}-N{n}.csv"));
-        }
-        let existing: Vec<&str> = names
-            .iter()
-            .filter(|name| dir.join(name).exists())
-            .map(String::as_str)
-            .collect();
-        if !args.force && !existing.is_empty() {
-            bail!(
-                "--out {}: {} already there ({}); pass --force to replace the results",
-                dir.display(),
-                if existing.len() == 1 {
-                    "a result file is"
-                } else {
-                    "result files are"
-                },
-                existing.join(", ")
-            );
-        }
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
-        remove_stale_temporaries(dir);
-        // The N of the runs: with --target-eps-p, the ones found.
-        let mut used: Vec<usize> = match args.target_eps_p {
-            Some(_) => list.iter().map(|&(n, _)| n).collect(),
-            None => steps.clone(),
-        };
-        if args.target_eps_p.is_some() {
-            used.sort_unstable();
-            used.dedup();
-        }
-        write_task_json(dir, &task, &used, &modes)?;
+            .collect()),
+        Some(target) => target_list(task, modes, target),
     }
+}
+
+/// For each mode, the smallest N whose largest eps_p is at most `target`, reported on standard
+/// error.
+fn target_list(task: &Task, modes: &[Mode], target: f64) -> anyhow::Result<Vec<(usize, Mode)>> {
+    if !(target.is_finite() && target > 0.0) {
+        bail!("--target-eps-p: give a positive number of metres, got {target}");
+    }
+    let mut list = Vec::with_capacity(modes.len());
+    for &mode in modes {
+        let (n, summary) =
+            coop::planner::smallest_steps_for_eps_p(&task.problem(), mode, &task.config, target)
+                .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
+        eprintln!(
+            "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
+             ({:.3e} m)",
+            summary.metrics.eps_p.max
+        );
+        list.push((n, mode));
+    }
+    Ok(list)
+}
+
+/// Readies the --out directory: refuses result files already there (without --force), creates
+/// the directory, removes stale temporaries and writes task.json.
+fn prepare_out(
+    dir: &Path,
+    args: &PlanArgs,
+    task: &Task,
+    list: &[(usize, Mode)],
+    steps: &[usize],
+    modes: &[Mode],
+) -> anyhow::Result<()> {
+    // Refuse before anything runs, so an earlier run's results are never half replaced.
+    if !args.force {
+        refuse_existing(dir, list)?;
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
+    remove_stale_temporaries(dir);
+    // The N of the runs: with --target-eps-p, the ones found.
+    let mut used: Vec<usize> = match args.target_eps_p {
+        Some(_) => list.iter().map(|&(n, _)| n).collect(),
+        None => steps.to_vec(),
+    };
+    if args.target_eps_p.is_some() {
+        used.sort_unstable();
+        used.dedup();
+    }
+    write_task_json(dir, task, &used, modes)
+}
+
+/// Fails when task.json or a run's trajectory or errors file is already in `dir`.
+fn refuse_existing(dir: &Path, list: &[(usize, Mode)]) -> anyhow::Result<()> {
+    let mut names = vec!["task.json".to_owned()];
+    for (n, mode) in list {
+        names.push(format!("trajectory-{mode}-N{n}.csv"));
+        names.push(format!("errors-{mode}-N{n}.csv"));
+    }
+    let existing: Vec<&str> = names
+        .iter()
+        .filter(|name| dir.join(name).exists())
+        .map(String::as_str)
+        .collect();
+    if !existing.is_empty() {
+        bail!(
+            "--out {}: {} already there ({}); pass --force to replace the results",
+            dir.display(),
+            if existing.len() == 1 {
+                "a result file is"
+            } else {
+                "result files are"
+            },
+            existing.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Runs the batch on the pool of --threads, with a progress bar.
+fn run_all(args: &PlanArgs, task: &Task, list: &[(usize, Mode)]) -> anyhow::Result<Vec<RunJson>> {
     let instants: u64 = list.iter().map(|&(n, _)| n as u64 + 1).sum();
     let bar = progress_bar(instants, args.quiet);
-    let batch = || run_batch(&task, &list, args.out.as_deref(), args.fastest, &bar);
+    let batch = || run_batch(task, list, args.out.as_deref(), args.fastest, &bar);
     let runs = batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
         .context("cannot start the thread pool")?
         .install(batch)?;
     bar.finish_and_clear();
-    if let Some(dir) = &args.report {
-        // Every N of the runs, in every mode of the runs, drawn from the same task.
-        let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
-        report_steps.sort_unstable();
-        report_steps.dedup();
-        let line =
-            crate::report_cmd::report(&task, &report_steps, &modes, dir, args.png, args.force)?;
-        eprint!("{line}");
-    }
-    if args.json {
+    Ok(runs)
+}
+
+/// Writes the figures and report.html of --report.
+fn write_report(
+    dir: &Path,
+    args: &PlanArgs,
+    task: &Task,
+    list: &[(usize, Mode)],
+    modes: &[Mode],
+) -> anyhow::Result<()> {
+    // Every N of the runs, in every mode of the runs, drawn from the same task.
+    let mut report_steps: Vec<usize> = list.iter().map(|&(n, _)| n).collect();
+    report_steps.sort_unstable();
+    report_steps.dedup();
+    let line = crate::report_cmd::report(task, &report_steps, modes, dir, args.png, args.force)?;
+    eprint!("{line}");
+    Ok(())
+}
+
+/// Prints the runs as JSON or as the title and table.
+fn print_runs(json: bool, task: &Task, runs: Vec<RunJson>) -> anyhow::Result<()> {
+    if json {
         print(&format!(
             "{}\n",
             serde_json::to_string_pretty(&RunsJson { runs })?
         ))
     } else {
-        print(&format!("{}\n{}", title(&task), runs_table(&task, &runs)))
+        print(&format!("{}\n{}", title(task), runs_table(task, &runs)))
     }
 }
 
