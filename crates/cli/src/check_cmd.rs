@@ -92,11 +92,12 @@ fn check_mode(
     // the plan up to the failure.
     let failure = match (result, check.first_violation()) {
         (Ok(_), _) => None,
-        (Err(e), Some(_)) => Some(e.to_string()),
+        (Err(e), Some(_)) => Some(coop::error_chain(&e)),
         (Err(e), None) => bail!(
-            "task {} ({}), {mode}, N = {n}: {e}",
+            "task {} ({}), {mode}, N = {n}: {}",
             task.name,
-            task.source.display()
+            task.source.display(),
+            coop::error_chain(&e)
         ),
     };
     let mut text = format!(

@@ -33,9 +33,10 @@ pub fn title(task: &Task) -> String {
 pub fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow::Error {
     let hint = hint(task, error);
     anyhow::anyhow!(
-        "task {} ({}), {mode}, N = {n}: {error}{hint}",
+        "task {} ({}), {mode}, N = {n}: {}{hint}",
         task.name,
-        task.source.display()
+        task.source.display(),
+        coop::error_chain(error)
     )
 }
 

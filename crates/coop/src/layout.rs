@@ -319,7 +319,7 @@ pub fn evaluate(
         mode: Mode::Newton,
     };
     match plan(&problem, run, &config, &mut check) {
-        Err(e) => infeasible(e.to_string()),
+        Err(e) => infeasible(crate::error_chain(&e)),
         Ok(summary) => Evaluation {
             values: values.clone(),
             infeasible: check.first_violation().map(|v| {

@@ -21,6 +21,24 @@ pub mod task;
 pub use run::TaskRun;
 pub use task::{Task, TaskError};
 
+/// An error and its causes in one line, `error: cause: cause's cause`, as the `coop` command
+/// prints them (each library error names what it is about; its `source()` says why).
+///
+/// ```
+/// let error = coop::Task::from_toml_str("[task]", ".".as_ref()).unwrap_err();
+/// assert!(coop::error_chain(&error).starts_with("<string>"));
+/// ```
+pub fn error_chain(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = error.to_string();
+    let mut cause = error.source();
+    while let Some(e) = cause {
+        text += ": ";
+        text += &e.to_string();
+        cause = e.source();
+    }
+    text
+}
+
 /// Reads, checks and resolves the task file at `path` (robot paths relative to its directory);
 /// the same as [`task::load_task`], for any path-like argument.
 ///

@@ -39,7 +39,7 @@ fn first_error(path: &Path) -> Option<(String, String)> {
     for &mode in &task.modes {
         for &n in &task.steps {
             if let Err(e) = task.plan(n, mode) {
-                return Some((format!("Plan::{}", variant(&e)), e.to_string()));
+                return Some((format!("Plan::{}", variant(&e)), coop::error_chain(&e)));
             }
         }
     }

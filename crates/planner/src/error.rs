@@ -90,7 +90,7 @@ pub enum PlanError {
         arms: usize,
     },
     /// An arm cannot reach its grasp at t = 0 (Step 0).
-    #[error("arm `{arm}` cannot reach its grasp at t = 0: {source}")]
+    #[error("arm `{arm}` cannot reach its grasp at t = 0")]
     Unreachable {
         /// Arm name.
         arm: String,
@@ -139,7 +139,7 @@ pub enum PlanError {
     },
     /// An arm's differential step failed: its linear solve met a singular matrix to working
     /// precision, or the kinematics refused its joint vector.
-    #[error("arm `{arm}`: the step to instant {step} failed: {source}")]
+    #[error("arm `{arm}`: the step to instant {step} failed")]
     StepFailed {
         /// Arm name.
         arm: String,
@@ -183,7 +183,7 @@ pub enum PlanError {
         sigma_min: f64,
     },
     /// The IK of a periodic re-initialisation (`PlannerConfig::reinit_every`) failed.
-    #[error("arm `{arm}`: re-initialisation by IK at step {step} failed: {source}")]
+    #[error("arm `{arm}`: re-initialisation by IK at step {step} failed")]
     ReinitFailed {
         /// Arm name.
         arm: String,
@@ -195,7 +195,7 @@ pub enum PlanError {
     },
     /// The exact smallest singular value of the summary could not be computed at the
     /// configuration where an arm's per-step figure was lowest.
-    #[error("arm `{arm}`: the exact sigma_min of the summary failed: {source}")]
+    #[error("arm `{arm}`: the exact sigma_min of the summary failed")]
     SummaryConditioning {
         /// Arm name.
         arm: String,
@@ -218,7 +218,7 @@ pub enum InitialError {
     #[error(transparent)]
     Ik(#[from] IkError),
     /// A branch was asked for an arm without a closed-form IK.
-    #[error("branch {branch} asked, but {source}")]
+    #[error("branch {branch} asked, but the closed-form IK does not apply")]
     NoClosedForm {
         /// The branch asked for.
         branch: Branch,

@@ -62,7 +62,7 @@ fn a_grasp_out_of_reach_at_t0_names_the_arm() {
         matches!(&error, PlanError::Unreachable { arm, .. } if arm == "R3"),
         "{error}"
     );
-    assert!(error.to_string().contains("out of reach"), "{error}");
+    assert!(common::chain(&error).contains("out of reach"), "{error}");
     // The IK's error is kept, typed, as the cause.
     assert!(
         matches!(
@@ -100,7 +100,7 @@ fn a_given_configuration_that_misses_the_grasp_reports_its_residual() {
         ),
         "{error}"
     );
-    assert!(error.to_string().contains("residual"), "{error}");
+    assert!(common::chain(&error).contains("residual"), "{error}");
 }
 
 #[test]
