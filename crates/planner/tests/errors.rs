@@ -62,7 +62,8 @@ fn a_grasp_out_of_reach_at_t0_names_the_arm() {
         matches!(&error, PlanError::Unreachable { arm, .. } if arm == "R3"),
         "{error}"
     );
-    assert!(common::chain(&error).contains("out of reach"), "{error}");
+    let cause = std::error::Error::source(&error).map(ToString::to_string);
+    assert!(cause.is_some_and(|c| c.contains("out of reach")), "{error}");
     // The IK's error is kept, typed, as the cause.
     assert!(
         matches!(
@@ -100,7 +101,8 @@ fn a_given_configuration_that_misses_the_grasp_reports_its_residual() {
         ),
         "{error}"
     );
-    assert!(common::chain(&error).contains("residual"), "{error}");
+    let cause = std::error::Error::source(&error).map(ToString::to_string);
+    assert!(cause.is_some_and(|c| c.contains("residual")), "{error}");
 }
 
 #[test]

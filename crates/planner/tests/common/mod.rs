@@ -46,15 +46,3 @@ pub fn paper_system() -> (CooperativeSystem, Motion) {
     );
     (system, Motion::on_master_grasp(&grasp0, &grasp1))
 }
-
-/// An error and its causes in one line, as the `coop` command prints them.
-pub fn chain(error: &(dyn std::error::Error + 'static)) -> String {
-    let mut text = error.to_string();
-    let mut cause = error.source();
-    while let Some(e) = cause {
-        text += ": ";
-        text += &e.to_string();
-        cause = e.source();
-    }
-    text
-}
