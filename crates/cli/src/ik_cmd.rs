@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::RobotArgs;
 use crate::output::{joint_values_from_user, joint_values_to_user};
+use crate::stdout::print;
 
 /// Arguments of `coop ik`.
 #[derive(Args, Debug)]
@@ -122,11 +123,10 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
     };
 
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&SolutionsJson { solutions })?
-        );
+        let text = serde_json::to_string_pretty(&SolutionsJson { solutions })?;
+        print(&format!("{text}\n"))?;
     } else {
+        let mut text = String::new();
         let unit = if args.deg { "deg" } else { "rad" };
         for s in &solutions {
             let q: Vec<String> = s.q.iter().map(|v| format!("{v:.6}")).collect();
@@ -135,13 +135,14 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
             } else {
                 "  (outside joint limits)"
             };
-            println!(
-                "{:<18} q ({unit}) = [{}]  residual {:.1e}{limits}",
+            text.push_str(&format!(
+                "{:<18} q ({unit}) = [{}]  residual {:.1e}{limits}\n",
                 s.branch,
                 q.join(", "),
                 s.residual
-            );
+            ));
         }
+        print(&text)?;
     }
     Ok(())
 }

@@ -1,7 +1,6 @@
 //! The `coop` command: plan cooperative motions from task files, inspect robot models, forward and
 //! inverse kinematics. With no arguments it runs the paper's example.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -150,12 +149,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Robot { robot, json } => {
             let model = robot.load()?;
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&output::robot_json(&model))?
-                );
+                let text = serde_json::to_string_pretty(&output::robot_json(&model))?;
+                stdout::print(&format!("{text}\n"))?;
             } else {
-                print!("{}", output::robot_table(&model));
+                stdout::print(&output::robot_table(&model))?;
             }
         }
         Command::Fk {
@@ -169,12 +166,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let mut ws = coop::kinematics::ArmWorkspace::new(&model);
             let pose = model.forward_kinematics(&mut ws, &q)?;
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&output::pose_json(&pose))?
-                );
+                let text = serde_json::to_string_pretty(&output::pose_json(&pose))?;
+                stdout::print(&format!("{text}\n"))?;
             } else {
-                print!("{}", output::pose_text(&pose, deg));
+                stdout::print(&output::pose_text(&pose, deg))?;
             }
         }
         Command::Ik(args) => ik_cmd::run(&args)?,
@@ -228,18 +223,7 @@ fn generate_ring(
     match out {
         Some(file) => std::fs::write(file, text)
             .with_context(|| format!("--out {}: cannot write the file", file.display())),
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            match stdout
-                .write_all(text.as_bytes())
-                .and_then(|()| stdout.flush())
-            {
-                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-                    Err(e).context("cannot write to stdout")
-                }
-                _ => Ok(()),
-            }
-        }
+        None => stdout::print(&text),
     }
 }
 
