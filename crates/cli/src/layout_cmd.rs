@@ -33,8 +33,8 @@ pub struct LayoutArgs {
     /// With --write: replace FILE if it is there.
     #[arg(long, requires = "write")]
     force: bool,
-    /// Run the candidates on this many threads (default: rayon's, one per core). The ranking is
-    /// the same on any number.
+    /// Run the candidates on this many threads (default: rayon's, one per core; more than the
+    /// CPUs is capped, with a note). The ranking is the same on any number.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
     /// Leave the worker threads to the operating system's scheduler. By default each is pinned
@@ -76,7 +76,7 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
     let count = layout::candidate_count(&axes);
     let bar = progress_bar(count, args.quiet);
     let search = || layout::search(&task, &axes, args.steps, &|| bar.inc(1));
-    let evaluations = coop::batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+    let evaluations = coop::batch::thread_pool(crate::threads::capped(args.threads), !args.no_pin)
         .context("cannot start the thread pool")?
         .install(search);
     bar.finish_and_clear();

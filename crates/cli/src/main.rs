@@ -8,6 +8,7 @@ use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 use coop::kinematics::{ArmModel, ChainSelection, RobotFileErrorKind, load_robot};
 
+mod argv;
 mod check_cmd;
 mod ik_cmd;
 mod layout_cmd;
@@ -18,6 +19,7 @@ mod plan_table;
 mod report_cmd;
 mod run_json;
 mod stdout;
+mod threads;
 
 /// Cooperative multi-arm motion planning (coop).
 ///
@@ -228,7 +230,7 @@ fn generate_ring(
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(argv::negative_numbers_as_values(std::env::args_os()));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

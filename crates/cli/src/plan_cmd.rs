@@ -69,7 +69,8 @@ pub struct PlanArgs {
     #[arg(long)]
     force: bool,
     /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
-    /// per core). Results are the same, bit for bit, and printed in the same order.
+    /// per core; more than the CPUs is capped, with a note). Results are the same, bit for bit,
+    /// and printed in the same order.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
     /// Leave the worker threads to the operating system's scheduler. By default each is pinned
@@ -244,7 +245,7 @@ fn run_all(args: &PlanArgs, task: &Task, list: &[(usize, Mode)]) -> anyhow::Resu
     let instants: u64 = list.iter().map(|&(n, _)| n as u64 + 1).sum();
     let bar = progress_bar(instants, args.quiet);
     let batch = || run_batch(task, list, args.out.as_deref(), args.fastest, &bar);
-    let runs = batch::thread_pool(args.threads.map(usize::from), !args.no_pin)
+    let runs = batch::thread_pool(crate::threads::capped(args.threads), !args.no_pin)
         .context("cannot start the thread pool")?
         .install(batch)?;
     bar.finish_and_clear();
