@@ -119,14 +119,15 @@ fn a_urdf_of_a_hundred_thousand_links_is_refused_before_parsing() {
 }
 
 #[test]
-fn an_endless_file_is_refused_after_the_limit() {
+fn an_endless_device_is_refused_before_it_is_read() {
+    // Not a regular file (issue 20, item 4): refused before it is opened, not after the limit.
     assert_refused(
         &["robot", "/dev/zero"],
-        "the file is longer, above coop's limit",
+        "not a regular file but a character device",
     );
     assert_refused(
         &["plan", "/dev/zero"],
-        "larger than coop's limit of 1048576 bytes",
+        "not a regular file but a character device",
     );
 }
 

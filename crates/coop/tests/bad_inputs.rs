@@ -99,3 +99,35 @@ fn every_bad_task_gives_its_expected_error_kind_and_place() {
     }
     assert!(files.len() >= 40, "only {} bad tasks", files.len());
 }
+
+/// A FIFO as the task file (issue 20, item 4) is `NotAFile` before it is opened (opening it
+/// would block until a writer came).
+#[test]
+fn a_fifo_is_not_a_task_file() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("task-fifo");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("task.toml");
+    let status = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    // On a thread, so that a blocked open fails the test after 10 s instead of hanging it.
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        // The receiver is gone only after a timeout, which has already failed the test.
+        let _ = send.send(load_task(&fifo));
+    });
+    let e = receive
+        .recv_timeout(std::time::Duration::from_secs(10))
+        .expect("load_task still blocked after 10 s")
+        .unwrap_err();
+    assert_eq!(
+        e.kind,
+        TaskErrorKind::NotAFile {
+            found: "a FIFO (named pipe)"
+        },
+        "{e}"
+    );
+}

@@ -70,6 +70,6 @@ pub use load::{
     RobotFileErrorKind, clip_long_lines, dh_table_from_toml,
 };
 pub use model::{ArmModel, ModelError, ModelSource};
-pub use robot_file::{arm_from_dh_toml_str, arm_from_urdf_str, load_robot};
+pub use robot_file::{arm_from_dh_toml_str, arm_from_urdf_str, load_robot, non_regular_file};
 pub use step::StepError;
 pub use workspace::ArmWorkspace;

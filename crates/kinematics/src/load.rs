@@ -103,6 +103,14 @@ pub enum RobotFileErrorKind {
         /// Its type.
         kind: String,
     },
+    /// The path names something other than a regular file, after following symbolic links
+    /// (see [`non_regular_file`](crate::non_regular_file)): refused before it is opened, so a
+    /// FIFO does not block the load and a device does not stream without end.
+    #[error("not a regular file but {found}: a robot file must be a regular file")]
+    NotAFile {
+        /// What the path names, e.g. `a FIFO (named pipe)`.
+        found: &'static str,
+    },
     /// A base or tip link ([`ChainSelection`]) given for a file that is not a URDF.
     #[error("base and tip links apply to URDF files only")]
     ChainSelectionNotApplicable,

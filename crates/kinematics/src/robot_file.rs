@@ -42,11 +42,15 @@ pub fn load_robot(path: &Path, chain: &ChainSelection) -> Result<ArmModel, Robot
     }
 }
 
-/// Reads at most `limit` bytes of UTF-8 text: a larger file (or an endless one such as
-/// `/dev/zero`) is refused after `limit + 1` bytes, never read whole.
+/// Reads at most `limit` bytes of UTF-8 text from a regular file: anything else (a FIFO, which
+/// would block the open, or a device such as `/dev/zero`) is refused before it is opened, and a
+/// larger file (or one that grows while read) after `limit + 1` bytes, never read whole.
 fn read_limited(path: &Path, limit: usize) -> Result<String, RobotFileErrorKind> {
     use std::io::Read;
     let io = |e: std::io::Error| RobotFileErrorKind::Io(e.to_string());
+    if let Some(found) = non_regular_file(path) {
+        return Err(RobotFileErrorKind::NotAFile { found });
+    }
     let file = std::fs::File::open(path).map_err(io)?;
     if let Ok(meta) = file.metadata()
         && meta.is_file()
@@ -62,6 +66,44 @@ fn read_limited(path: &Path, limit: usize) -> Result<String, RobotFileErrorKind>
         return Err(too_large_file(None));
     }
     Ok(text)
+}
+
+/// What `path` names when it is there but is not a regular file, after following symbolic links:
+/// a directory, a FIFO, a device or a socket (`None` for a regular file, or a path that cannot be
+/// examined: opening it then gives the error). The loaders refuse such paths before opening
+/// them: opening a FIFO blocks until something writes to it, and `/dev/zero` never ends.
+///
+/// ```
+/// use std::path::Path;
+/// use coop_kinematics::non_regular_file;
+/// assert_eq!(non_regular_file(Path::new(".")), Some("a directory"));
+/// assert_eq!(non_regular_file(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml").as_ref()), None);
+/// ```
+pub fn non_regular_file(path: &Path) -> Option<&'static str> {
+    let file_type = std::fs::metadata(path).ok()?.file_type();
+    if file_type.is_file() {
+        return None;
+    }
+    if file_type.is_dir() {
+        return Some("a directory");
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if file_type.is_fifo() {
+            return Some("a FIFO (named pipe)");
+        }
+        if file_type.is_char_device() {
+            return Some("a character device");
+        }
+        if file_type.is_block_device() {
+            return Some("a block device");
+        }
+        if file_type.is_socket() {
+            return Some("a socket");
+        }
+    }
+    Some("neither a file nor a directory")
 }
 
 /// Builds the arm model of a chain of a URDF text (`<string>` in error messages).

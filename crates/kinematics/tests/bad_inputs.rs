@@ -24,6 +24,7 @@ fn kind_name(kind: &RobotFileErrorKind) -> &'static str {
         RobotFileErrorKind::UnsupportedJoint { .. } => "UnsupportedJoint",
         RobotFileErrorKind::ChainSelectionNotApplicable => "ChainSelectionNotApplicable",
         RobotFileErrorKind::TooLarge { .. } => "TooLarge",
+        RobotFileErrorKind::NotAFile { .. } => "NotAFile",
         _ => "other",
     }
 }
@@ -148,4 +149,45 @@ fn joint_vectors_of_the_wrong_length_or_non_finite_are_errors() {
         error,
         JointVectorError::NonFinite { joint: 2, .. }
     ));
+}
+
+/// `load_robot(path)` on a thread, failing the test if it has not returned after 10 s (a blocked
+/// open of a FIFO; the thread is then left behind and ends with the test process).
+fn within_10_s(
+    path: std::path::PathBuf,
+) -> Result<coop_kinematics::ArmModel, coop_kinematics::RobotFileError> {
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        // The receiver is gone only after a timeout, which has already failed the test.
+        let _ = send.send(load_robot(&path, &ChainSelection::default()));
+    });
+    receive
+        .recv_timeout(std::time::Duration::from_secs(10))
+        .expect("load_robot still blocked after 10 s")
+}
+
+/// A FIFO (issue 20, item 4), directly or through a symbolic link, is `NotAFile` before it is
+/// opened (opening it would block until a writer came); so is a directory.
+#[test]
+fn a_fifo_or_a_directory_is_not_a_robot_file() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("robot-fifo");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("arm.urdf");
+    let status = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let link = dir.join("link.toml");
+    std::os::unix::fs::symlink(&fifo, &link).unwrap();
+    for (path, found) in [
+        (&fifo, "a FIFO (named pipe)"),
+        (&link, "a FIFO (named pipe)"),
+        (&dir, "a directory"),
+    ] {
+        let e = within_10_s(path.clone()).unwrap_err();
+        assert_eq!(e.kind, RobotFileErrorKind::NotAFile { found }, "{e}");
+        assert_eq!(&e.path, path);
+    }
 }

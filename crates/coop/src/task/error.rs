@@ -24,6 +24,14 @@ pub enum TaskErrorKind {
     /// The file cannot be read.
     #[error("cannot read the file: {0}")]
     Io(String),
+    /// The path names something other than a regular file, after following symbolic links
+    /// (see [`non_regular_file`](coop_kinematics::non_regular_file)): refused before it is
+    /// opened, so a FIFO does not block the load.
+    #[error("not a regular file but {found}: a task file must be a regular file")]
+    NotAFile {
+        /// What the path names, e.g. `a FIFO (named pipe)`.
+        found: &'static str,
+    },
     /// TOML syntax, a value of the wrong type, a missing or an unknown field.
     #[error("{0}")]
     Syntax(String),

@@ -21,11 +21,15 @@ pub fn load_task(path: &Path) -> Result<Task, TaskError> {
     Task::from_toml_str_with(&text, path, base_dir, RobotFiles::Disk)
 }
 
-/// Reads at most [`MAX_TASK_FILE_BYTES`] of UTF-8 text; a larger (or endless) file is refused
-/// without being read whole.
+/// Reads at most [`MAX_TASK_FILE_BYTES`] of UTF-8 text from a regular file: anything else (a
+/// FIFO, which would block the open, a device) is refused before it is opened, and a larger file
+/// (or one that grows while read) without being read whole.
 fn read_task_text(path: &Path) -> Result<String, Kind> {
     use std::io::Read;
     let io = |e: std::io::Error| Kind::Io(e.to_string());
+    if let Some(found) = coop_kinematics::non_regular_file(path) {
+        return Err(Kind::NotAFile { found });
+    }
     let file = std::fs::File::open(path).map_err(io)?;
     let mut text = String::new();
     file.take(MAX_TASK_FILE_BYTES as u64 + 1)
