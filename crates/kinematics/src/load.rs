@@ -85,6 +85,9 @@ pub enum RobotFileErrorKind {
         /// Leaf links.
         leaves: Vec<String>,
     },
+    /// The URDF defines no `<link>` at all (an empty `<robot>`).
+    #[error("the URDF has no links (no `<link>` element): an arm needs at least a base link")]
+    NoLinks,
     /// A link is the child of two joints, or the joints form a loop.
     #[error(
         "link `{link}` closes a loop: it is the child of more than one joint or its own ancestor"

@@ -42,6 +42,9 @@ pub(crate) fn arm_from_urdf(
     check_text(text)?;
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
+    if robot.links.is_empty() {
+        return Err(RobotFileErrorKind::NoLinks);
+    }
     let tree = Tree::of(&robot)?;
     let base = tree.base(chain)?;
     let (tip, path) = tree.tip_and_path(base, chain)?;

@@ -20,6 +20,7 @@ fn kind_name(kind: &RobotFileErrorKind) -> &'static str {
         RobotFileErrorKind::NotConnected { .. } => "NotConnected",
         RobotFileErrorKind::SeveralRoots { .. } => "SeveralRoots",
         RobotFileErrorKind::SeveralLeaves { .. } => "SeveralLeaves",
+        RobotFileErrorKind::NoLinks => "NoLinks",
         RobotFileErrorKind::JointLoop { .. } => "JointLoop",
         RobotFileErrorKind::UnsupportedJoint { .. } => "UnsupportedJoint",
         RobotFileErrorKind::ChainSelectionNotApplicable => "ChainSelectionNotApplicable",
