@@ -106,6 +106,20 @@ pub enum RobotFileErrorKind {
         /// Its type.
         kind: String,
     },
+    /// A joint on the chain carries a `<mimic>` tag: it follows another joint, while coop plans
+    /// every joint of an arm on its own.
+    #[error(
+        "joint `{joint}` (type `{kind}`) has a `<mimic>` tag (it follows joint `{leader}`); coop \
+         moves every joint of an arm on its own, so a mimic joint cannot be on the chain"
+    )]
+    MimicJoint {
+        /// Joint name.
+        joint: String,
+        /// Its type (`revolute`, `continuous` or `prismatic`).
+        kind: String,
+        /// The joint it mimics (the tag's `joint` attribute).
+        leader: String,
+    },
     /// The path names something other than a regular file, after following symbolic links
     /// (see [`non_regular_file`](crate::non_regular_file)): refused before it is opened, so a
     /// FIFO does not block the load and a device does not stream without end.

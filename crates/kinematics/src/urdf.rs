@@ -273,10 +273,11 @@ fn chain_model(
                 });
             }
         };
-        if joint.mimic.is_some() {
-            return Err(RobotFileErrorKind::UnsupportedJoint {
+        if let Some(mimic) = &joint.mimic {
+            return Err(RobotFileErrorKind::MimicJoint {
                 joint: joint.name.clone(),
-                kind: "mimic".into(),
+                kind: format!("{:?}", joint.joint_type).to_lowercase(),
+                leader: mimic.joint.clone(),
             });
         }
         let axis = finite_vector(&format!("joint `{}` axis", joint.name), joint.axis.xyz.0)?;

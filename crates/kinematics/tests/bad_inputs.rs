@@ -26,6 +26,7 @@ fn kind_name(kind: &RobotFileErrorKind) -> &'static str {
         RobotFileErrorKind::ChainSelectionNotApplicable => "ChainSelectionNotApplicable",
         RobotFileErrorKind::TooLarge { .. } => "TooLarge",
         RobotFileErrorKind::NotAFile { .. } => "NotAFile",
+        RobotFileErrorKind::MimicJoint { .. } => "MimicJoint",
         _ => "other",
     }
 }
