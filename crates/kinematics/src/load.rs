@@ -120,6 +120,16 @@ pub enum RobotFileErrorKind {
         /// The joint it mimics (the tag's `joint` attribute).
         leader: String,
     },
+    /// The file is a xacro template (ROS's XML macro language), not plain URDF: it uses xacro's
+    /// namespace, elements or `${...}` expressions, or has the `.xacro` extension.
+    #[error(
+        "the file is xacro, not plain URDF (it has {found}); run `xacro` on it first \
+         (`xacro robot.urdf.xacro > robot.urdf`) and load the URDF it writes"
+    )]
+    Xacro {
+        /// What gave it away, e.g. `` the expression `${pi/2}` ``.
+        found: String,
+    },
     /// The path names something other than a regular file, after following symbolic links
     /// (see [`non_regular_file`](crate::non_regular_file)): refused before it is opened, so a
     /// FIFO does not block the load and a device does not stream without end.

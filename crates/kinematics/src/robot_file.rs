@@ -38,6 +38,9 @@ pub fn load_robot(path: &Path, chain: &ChainSelection) -> Result<ArmModel, Robot
                 .map_err(error)
         }
         Some("urdf") => urdf::arm_from_urdf(&text, chain).map_err(error),
+        Some("xacro") => Err(error(RobotFileErrorKind::Xacro {
+            found: "the `.xacro` extension".into(),
+        })),
         _ => Err(error(RobotFileErrorKind::UnknownFormat)),
     }
 }

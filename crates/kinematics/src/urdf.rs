@@ -78,6 +78,9 @@ fn check_text(text: &str) -> Result<(), RobotFileErrorKind> {
                 .into(),
         ));
     }
+    if let Some(found) = xacro_left_over(text) {
+        return Err(RobotFileErrorKind::Xacro { found });
+    }
     // Counted in the text before parsing (an upper bound: every `<link` and `<joint` tag), so a
     // file of a hundred thousand links is refused before the parser builds them.
     let (links, joints) = (
@@ -91,6 +94,45 @@ fn check_text(text: &str) -> Result<(), RobotFileErrorKind> {
         });
     }
     Ok(())
+}
+
+/// What shows that `text` is a xacro template rather than URDF, outside XML comments: one of
+/// xacro's elements (`<xacro:include>`, `<xacro:property>`, a macro call) or a `${...}`
+/// expression. Such a file fails deep in the URDF parser otherwise (a number that does not
+/// parse, an unbound namespace prefix), with no word of xacro. The declaration `xmlns:xacro`
+/// alone is no sign: xacro keeps it in the URDF it writes (`robots/panda.urdf` has it).
+fn xacro_left_over(text: &str) -> Option<String> {
+    let mut rest = text;
+    while !rest.is_empty() {
+        let (outside, after) = match rest.split_once("<!--") {
+            Some((outside, comment)) => (
+                outside,
+                comment.split_once("-->").map_or("", |(_, after)| after),
+            ),
+            None => (rest, ""),
+        };
+        if let Some(at) = outside.find("<xacro:") {
+            let tag: String = outside[at + 1..]
+                .chars()
+                .take_while(|c| !c.is_whitespace() && !matches!(c, '>' | '/'))
+                .collect();
+            return Some(format!("the element `<{tag}>`"));
+        }
+        if let Some(at) = outside.find("${") {
+            let expression: String = outside[at..]
+                .char_indices()
+                .take_while(|&(i, c)| i < 60 && c != '\n')
+                .map(|(_, c)| c)
+                .collect();
+            let expression = match expression.find('}') {
+                Some(end) => &expression[..=end],
+                None => &expression,
+            };
+            return Some(format!("the expression `{expression}`"));
+        }
+        rest = after;
+    }
+    None
 }
 
 /// The URDF's links and joints as a tree: each link's parent joint, and which links are parents.
@@ -328,4 +370,29 @@ fn joint_limits(joint: &urdf_rs::Joint) -> Result<JointLimits, RobotFileErrorKin
         });
     }
     Ok(limits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::xacro_left_over;
+
+    #[test]
+    fn xacro_output_with_the_namespace_declared_is_urdf() {
+        let text = r#"<robot name="p" xmlns:xacro="http://www.ros.org/wiki/xacro">
+            <!-- generated from ${arm}.urdf.xacro: <xacro:include filename="x"/> -->
+            <link name="base"/></robot>"#;
+        assert_eq!(xacro_left_over(text), None);
+    }
+
+    #[test]
+    fn xacro_elements_and_expressions_are_named() {
+        assert_eq!(
+            xacro_left_over(r#"<robot><xacro:arm prefix="left_"/></robot>"#).as_deref(),
+            Some("the element `<xacro:arm>`")
+        );
+        assert_eq!(
+            xacro_left_over(r#"<origin rpy="0 ${-pi/2} 0"/>"#).as_deref(),
+            Some("the expression `${-pi/2}`")
+        );
+    }
 }

@@ -27,6 +27,7 @@ fn kind_name(kind: &RobotFileErrorKind) -> &'static str {
         RobotFileErrorKind::TooLarge { .. } => "TooLarge",
         RobotFileErrorKind::NotAFile { .. } => "NotAFile",
         RobotFileErrorKind::MimicJoint { .. } => "MimicJoint",
+        RobotFileErrorKind::Xacro { .. } => "Xacro",
         _ => "other",
     }
 }
