@@ -40,7 +40,8 @@ pub(crate) fn arm_from_urdf(
     chain: &ChainSelection,
 ) -> Result<ArmModel, RobotFileErrorKind> {
     check_text(text)?;
-    let robot = urdf_rs::read_from_string(text)
+    let text = only_what_the_chain_reads(text)?;
+    let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
     if robot.links.is_empty() {
         return Err(RobotFileErrorKind::NoLinks);
@@ -94,6 +95,27 @@ fn check_text(text: &str) -> Result<(), RobotFileErrorKind> {
         });
     }
     Ok(())
+}
+
+/// The URDF `text` with only the elements the chain is built from: `<link>` (its name; its
+/// `<visual>`, `<collision>` and `<inertial>` dropped) and `<joint>`, the robot's top-level
+/// `<material>`, `<gazebo>`, `<transmission>` and the like dropped. The planner uses no visual,
+/// material, collision or inertial data, so a mistake there (an empty `<texture/>`, a mesh
+/// without a file name) must not stop a load, as urdf-rs would ("missing field `filename`").
+/// The text is parsed by the same XML parser urdf-rs uses, after [`check_text`].
+fn only_what_the_chain_reads(text: &str) -> Result<String, RobotFileErrorKind> {
+    let mut robot: xml::Element = text
+        .parse()
+        .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
+    robot.children.retain_mut(|child| match child {
+        xml::Xml::ElementNode(element) if element.name == "link" => {
+            element.children.clear();
+            true
+        }
+        xml::Xml::ElementNode(element) => element.name == "joint",
+        _ => false,
+    });
+    Ok(robot.to_string())
 }
 
 /// What shows that `text` is a xacro template rather than URDF, outside XML comments: one of
@@ -374,7 +396,30 @@ fn joint_limits(joint: &urdf_rs::Joint) -> Result<JointLimits, RobotFileErrorKin
 
 #[cfg(test)]
 mod tests {
-    use super::xacro_left_over;
+    #![allow(clippy::unwrap_used)] // tests fail loudly on purpose
+    use super::{arm_from_urdf, xacro_left_over};
+    use crate::load::ChainSelection;
+
+    #[test]
+    fn an_empty_texture_or_a_bad_mesh_does_not_stop_a_load() {
+        // urdf-rs alone refuses this file: "missing field `filename`" (texture and mesh).
+        let text = r#"<?xml version="1.0"?>
+            <robot name="t">
+              <material name="wood"><texture/></material>
+              <link name="base">
+                <visual><geometry><mesh/></geometry>
+                  <material name="skin"><color rgba="1 1"/><texture/></material></visual>
+                <collision><geometry><box/></geometry></collision>
+                <inertial><mass/></inertial>
+              </link>
+              <link name="tool"/>
+              <joint name="j1" type="revolute"><parent link="base"/><child link="tool"/>
+                <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+              <gazebo reference="base"><material>Gazebo/Grey</material></gazebo>
+            </robot>"#;
+        let model = arm_from_urdf(text, &ChainSelection::default()).unwrap();
+        assert_eq!(model.dof(), 1);
+    }
 
     #[test]
     fn xacro_output_with_the_namespace_declared_is_urdf() {
