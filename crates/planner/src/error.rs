@@ -72,8 +72,8 @@ pub enum PlanError {
     /// An arm has fewer than 6 joints (it cannot follow the 6 constrained directions of a
     /// rigid grasp) or more than [`MAX_JOINTS`].
     #[error(
-        "arm `{arm}` has {dof} joints; the planner needs 6 to {MAX_JOINTS}: a rigid grasp \
-         constrains all 6 directions of the tool, so fewer joints cannot follow the motion"
+        "arm `{arm}` has {dof} joints; the planner needs 6 to {MAX_JOINTS}: {}",
+        joint_count_reason(*.dof)
     )]
     JointCount {
         /// Arm name.
@@ -285,5 +285,43 @@ impl fmt::Display for Requirement {
                 write!(f, "a finite number above `{field}` = {value}")
             }
         }
+    }
+}
+
+/// Why an arm of `dof` joints is outside the planner's 6 to [`MAX_JOINTS`]: too few to follow a
+/// rigid grasp, or more than the per-step solver's fixed-size buffers hold.
+fn joint_count_reason(dof: usize) -> String {
+    if dof < 6 {
+        "a rigid grasp constrains all 6 directions of the tool, so fewer joints cannot follow \
+         the motion"
+            .into()
+    } else {
+        format!(
+            "the per-step solver holds at most {MAX_JOINTS} joint columns (fixed-size buffers, \
+             so a step allocates nothing), though the kinematics takes longer chains; end the \
+             chain earlier (`tip_link`) or make the joints the task does not need fixed"
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PlanError;
+
+    #[test]
+    fn a_nine_joint_arm_is_refused_for_the_solver_limit_not_for_too_few_joints() {
+        let long = PlanError::JointCount {
+            arm: "snake".into(),
+            dof: 9,
+        }
+        .to_string();
+        assert!(!long.contains("fewer joints"), "{long}");
+        assert!(long.contains("at most 8 joint columns"), "{long}");
+        let short = PlanError::JointCount {
+            arm: "scara".into(),
+            dof: 4,
+        }
+        .to_string();
+        assert!(short.contains("fewer joints cannot follow"), "{short}");
     }
 }
