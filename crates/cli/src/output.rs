@@ -287,8 +287,48 @@ pub fn pose_text(pose: &Isometry3<f64>, deg: bool) -> String {
 pub struct RobotJson {
     name: String,
     dof: usize,
+    /// The chain's base and tip links of a URDF file (null for a DH table), as in the table's
+    /// header.
+    base_link: Option<String>,
+    tip_link: Option<String>,
     joints: Vec<JointJson>,
+    /// `base_from_tool` at q = 0, the table's last line (null if forward kinematics fails).
+    tool_at_zero: Option<ToolPoseJson>,
     source: String,
+}
+
+/// A pose as position (m), roll-pitch-yaw (rad, URDF's `R = Rz(yaw) Ry(pitch) Rx(roll)`) and
+/// unit quaternion.
+#[derive(Serialize)]
+pub struct ToolPoseJson {
+    position: [f64; 3],
+    rpy: [f64; 3],
+    quaternion: QuaternionJson,
+}
+
+/// A unit quaternion by named components, so that no reader guesses the order.
+#[derive(Serialize)]
+pub struct QuaternionJson {
+    w: f64,
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+fn tool_pose_json(pose: &Isometry3<f64>) -> ToolPoseJson {
+    let t = pose.translation.vector;
+    let (roll, pitch, yaw) = pose.rotation.euler_angles();
+    let q = pose.rotation;
+    ToolPoseJson {
+        position: [t.x, t.y, t.z],
+        rpy: [roll, pitch, yaw],
+        quaternion: QuaternionJson {
+            w: q.w,
+            x: q.i,
+            y: q.j,
+            z: q.k,
+        },
+    }
 }
 
 /// One joint in [`RobotJson`].
@@ -305,9 +345,24 @@ pub struct JointJson {
 
 /// The model's joints and limits as JSON (SI units; infinite limits as null).
 pub fn robot_json(model: &ArmModel) -> RobotJson {
+    let (base_link, tip_link) = match model.source() {
+        ModelSource::Urdf {
+            base_link,
+            tip_link,
+        } => (Some(base_link.clone()), Some(tip_link.clone())),
+        _ => (None, None),
+    };
+    let mut ws = ArmWorkspace::new(model);
+    let tool_at_zero = model
+        .forward_kinematics(&mut ws, &vec![0.0; model.dof()])
+        .ok()
+        .map(|home| tool_pose_json(&home));
     RobotJson {
         name: model.name().to_owned(),
         dof: model.dof(),
+        base_link,
+        tip_link,
+        tool_at_zero,
         joints: model
             .joints()
             .iter()

@@ -28,6 +28,41 @@ fn robot_prints_a_urdf_chain_and_json() {
     let value = json(&coop(&["robot", "robots/rx90l.urdf", "--json"]));
     assert_eq!(value["dof"], 6);
     assert_eq!(value["joints"][0]["name"], "joint_1");
+    assert_eq!(value["base_link"], "base_link");
+    assert_eq!(value["tip_link"], "flange");
+    // The tool pose at q = 0 is what `coop fk` gives there.
+    let fk = json(&coop(&[
+        "fk",
+        "robots/rx90l.urdf",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--json",
+    ]));
+    let tool = &value["tool_at_zero"];
+    for i in 0..3 {
+        let (got, want) = (
+            tool["position"][i].as_f64().unwrap(),
+            fk["position"][i].as_f64().unwrap(),
+        );
+        assert!((got - want).abs() < 1e-12, "{tool} vs {fk}");
+    }
+    let q = &tool["quaternion"];
+    let norm: f64 = ["w", "x", "y", "z"]
+        .iter()
+        .map(|c| q[c].as_f64().unwrap().powi(2))
+        .sum();
+    assert!((norm - 1.0).abs() < 1e-12, "{tool}");
+    assert_eq!(tool["rpy"].as_array().unwrap().len(), 3, "{tool}");
+    let dh = json(&coop(&["robot", "robots/puma560.toml", "--json"]));
+    assert!(
+        dh["base_link"].is_null() && dh["tip_link"].is_null(),
+        "{dh}"
+    );
+    assert!(dh["tool_at_zero"]["position"].is_array(), "{dh}");
 }
 
 #[test]
