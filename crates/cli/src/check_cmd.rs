@@ -8,14 +8,14 @@ use anyhow::bail;
 use clap::Args;
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use coop::planner::{LimitCheck, Mode, PlannerConfig, Run, TimeScaling};
-use coop::task::{Task, load_task};
+use coop::task::Task;
 
 use crate::stdout::print;
 
 /// Arguments of `coop check`.
 #[derive(Args, Debug)]
 pub struct CheckArgs {
-    /// Task file (TOML; format in docs/task-format.md).
+    /// Task file (TOML; format in docs/task-format.md), or `-` for standard input.
     task: PathBuf,
     /// Number of steps N (default: the task's largest).
     #[arg(long, value_name = "N")]
@@ -58,7 +58,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
 
 /// The task file with --profile and --duration applied.
 fn checked_task(args: &CheckArgs) -> anyhow::Result<Task> {
-    let mut task = load_task(&args.task)?;
+    let mut task = crate::task_arg::load(&args.task)?;
     if let Some(profile) = args.profile {
         task.config.time_scaling = profile;
     }

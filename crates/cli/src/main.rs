@@ -19,6 +19,7 @@ mod plan_table;
 mod report_cmd;
 mod run_json;
 mod stdout;
+mod task_arg;
 mod threads;
 
 /// Cooperative multi-arm motion planning (coop).

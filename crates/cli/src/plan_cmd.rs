@@ -12,7 +12,7 @@ use clap::Args;
 use coop::batch;
 use coop::files::remove_stale_temporaries;
 use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
-use coop::task::{Task, load_task};
+use coop::task::Task;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::plan_files::{CsvWriter, write_task_json};
@@ -23,7 +23,7 @@ use crate::stdout::print;
 /// Arguments of `coop plan`.
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// Task file (TOML; format in docs/task-format.md).
+    /// Task file (TOML; format in docs/task-format.md), or `-` for standard input.
     task: PathBuf,
     /// Numbers of steps N to run, comma-separated (default: the task's `steps`).
     #[arg(long, value_delimiter = ',', value_name = "N,..")]
@@ -110,7 +110,7 @@ fn check_options(args: &PlanArgs) -> anyhow::Result<()> {
 
 /// The task file with --profile and --master applied.
 fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
-    let mut task = load_task(&args.task)?;
+    let mut task = crate::task_arg::load(&args.task)?;
     if let Some(profile) = args.profile {
         task.config.time_scaling = profile;
     }

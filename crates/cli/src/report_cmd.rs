@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::bail;
 use clap::Args;
 use coop::planner::Mode;
-use coop::task::load_task;
+
 use coop_report::{ReportError, write_report};
 
 use crate::stdout::print;
@@ -13,7 +13,7 @@ use crate::stdout::print;
 /// Arguments of `coop report`.
 #[derive(Args, Debug)]
 pub struct ReportArgs {
-    /// Task file (TOML; format in docs/task-format.md).
+    /// Task file (TOML; format in docs/task-format.md), or `-` for standard input.
     task: PathBuf,
     /// Write the figures and report.html here (created if missing).
     #[arg(long, value_name = "DIR")]
@@ -35,7 +35,7 @@ pub struct ReportArgs {
 
 /// Runs `coop report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
-    let task = load_task(&args.task)?;
+    let task = crate::task_arg::load(&args.task)?;
     let steps = args.steps.clone().unwrap_or_else(|| task.steps.clone());
     if let Some(&bad) = steps
         .iter()

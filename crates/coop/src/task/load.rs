@@ -25,20 +25,42 @@ pub fn load_task(path: &Path) -> Result<Task, TaskError> {
 /// FIFO, which would block the open, a device) is refused before it is opened, and a larger file
 /// (or one that grows while read) without being read whole.
 fn read_task_text(path: &Path) -> Result<String, Kind> {
-    use std::io::Read;
     let io = |e: std::io::Error| Kind::Io(e.to_string());
     if let Some(found) = coop_kinematics::non_regular_file(path) {
         return Err(Kind::NotAFile { found });
     }
     let file = std::fs::File::open(path).map_err(io)?;
+    read_limited(file)
+}
+
+/// Reads at most [`MAX_TASK_FILE_BYTES`] of UTF-8 text from `reader`; more is refused without
+/// being read whole.
+fn read_limited(reader: impl std::io::Read) -> Result<String, Kind> {
+    use std::io::Read;
     let mut text = String::new();
-    file.take(MAX_TASK_FILE_BYTES as u64 + 1)
+    reader
+        .take(MAX_TASK_FILE_BYTES as u64 + 1)
         .read_to_string(&mut text)
-        .map_err(io)?;
+        .map_err(|e| Kind::Io(e.to_string()))?;
     if text.len() > MAX_TASK_FILE_BYTES {
         return Err(too_large_task());
     }
     Ok(text)
+}
+
+/// Reads and resolves a task from `reader` (standard input, for instance), at most
+/// [`MAX_TASK_FILE_BYTES`]: `source` names it in errors (`<stdin>`), robot paths are relative to
+/// `base_dir`.
+pub fn load_task_from_reader(
+    reader: impl std::io::Read,
+    source: &Path,
+    base_dir: &Path,
+) -> Result<Task, TaskError> {
+    let text = read_limited(reader).map_err(|kind| TaskError {
+        path: source.to_owned(),
+        kind,
+    })?;
+    Task::from_toml_str_with(&text, source, base_dir, RobotFiles::Disk)
 }
 
 fn too_large_task() -> Kind {

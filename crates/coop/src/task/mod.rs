@@ -49,6 +49,6 @@ mod tests;
 
 pub use check::{MAX_ARMS, MAX_TASK_FILE_BYTES, steps_message};
 pub use error::{TaskError, TaskErrorKind};
-pub use load::load_task;
+pub use load::{load_task, load_task_from_reader};
 pub use paper::{PAPER_TASK_PATH, PAPER_TASK_TOML};
 pub use resolved::{AppliedTo, GraspForm, RobotFiles, Task, TaskArm, TaskObject};
