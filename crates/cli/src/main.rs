@@ -96,8 +96,8 @@ enum GenerateCommand {
         /// Base ring radius (m); the disc's radius is 0.85 m less.
         #[arg(long, value_name = "R")]
         radius: Option<f64>,
-        /// Robot file, written relative to the output file's directory (default:
-        /// ../robots/rx90l.toml, as for a file in tasks/).
+        /// Robot file, written relative to the output file's directory, or to the current
+        /// directory on stdout (default: robots/rx90l.toml in the current directory).
         #[arg(long, value_name = "PATH")]
         robot: Option<PathBuf>,
         /// Write the task here instead of stdout.
@@ -186,6 +186,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The robot of `coop generate ring` without `--robot`, relative to the current directory (the
+/// repository's root, as in the README).
+const DEFAULT_RING_ROBOT: &str = "robots/rx90l.toml";
+
 /// `coop generate ring`.
 fn generate_ring(
     arms: usize,
@@ -193,7 +197,7 @@ fn generate_ring(
     robot: Option<&Path>,
     out: Option<&Path>,
 ) -> anyhow::Result<()> {
-    use coop::generate::{RING_ROBOT, check_ring, relative_path, ring_task_with_robot};
+    use coop::generate::{check_ring, relative_path, ring_task_with_robot};
     // The library names the parameter (`arms = 1: ...`), the command its option (`--arms 1: ...`).
     check_ring(arms, radius)
         .map_err(|e| anyhow::anyhow!("--{}", e.to_string().replacen(" = ", " ", 1)))?;
@@ -205,22 +209,26 @@ fn generate_ring(
         }
         _ => PathBuf::from("."),
     };
-    let robot = match robot {
-        None => RING_ROBOT.to_owned(),
-        Some(path) => {
-            let robot = std::fs::canonicalize(path)
-                .with_context(|| format!("--robot {}: cannot find the file", path.display()))?;
-            let dir = std::fs::canonicalize(&out_dir)
-                .with_context(|| format!("cannot resolve the directory {}", out_dir.display()))?;
-            let relative = relative_path(&dir, &robot);
-            // Task files use `/` on every platform.
-            let parts: Vec<String> = relative
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect();
-            parts.join("/")
-        }
+    // The robot path is written relative to the file written (the current directory on
+    // stdout, where `coop plan -` resolves it), so the task loads wherever it is written.
+    let robot_file = match robot {
+        Some(path) => std::fs::canonicalize(path)
+            .with_context(|| format!("--robot {}: cannot find the file", path.display()))?,
+        // Missing from the current directory, the default is still written as the path that
+        // names it there: the task then says which robot file it wants.
+        None => std::fs::canonicalize(DEFAULT_RING_ROBOT)
+            .or_else(|_| std::path::absolute(DEFAULT_RING_ROBOT))
+            .with_context(|| format!("cannot resolve the robot file {DEFAULT_RING_ROBOT}"))?,
     };
+    let dir = std::fs::canonicalize(&out_dir)
+        .with_context(|| format!("cannot resolve the directory {}", out_dir.display()))?;
+    let relative = relative_path(&dir, &robot_file);
+    // Task files use `/` on every platform.
+    let parts: Vec<String> = relative
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    let robot = parts.join("/");
     let text =
         ring_task_with_robot(arms, radius, &robot).map_err(|message| anyhow::anyhow!(message))?;
     match out {

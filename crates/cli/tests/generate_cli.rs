@@ -88,7 +88,48 @@ fn ring_geometry_spaces_the_bases_and_points_every_tool_at_the_disc() {
 fn ring_8_in_tasks_is_what_the_command_generates() {
     let file = std::fs::read_to_string(Path::new(REPO).join("tasks/ring-8.toml")).unwrap();
     assert_eq!(file, ring_task(8, None).unwrap());
-    assert_eq!(stdout(&coop(&["generate", "ring", "--arms", "8"])), file);
+    // On stdout the robot path is relative to the current directory: in tasks/, the file's.
+    let tasks = Path::new(REPO).join("tasks");
+    let args = [
+        "generate",
+        "ring",
+        "--arms",
+        "8",
+        "--robot",
+        "../robots/rx90l.toml",
+    ];
+    assert_eq!(stdout(&coop_in(&tasks, &args)), file);
+}
+
+/// Issue 20, item 5: the default robot was written as `../robots/rx90l.toml` whatever `--out`
+/// named, so a task written outside `tasks/` (or piped from the repository's root) did not load.
+#[test]
+fn generate_out_of_tasks_writes_a_robot_path_that_resolves() {
+    let dir = scratch("generate-ring-default-robot");
+    let out = dir.join("x.toml");
+    stdout(&coop(&[
+        "generate",
+        "ring",
+        "--arms",
+        "16",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let plan = coop(&[
+        "plan",
+        out.to_str().unwrap(),
+        "--steps",
+        "20",
+        "--mode",
+        "newton",
+    ]);
+    stdout(&plan);
+    // And from another directory, for a file written relative to it.
+    let plan = coop_in(
+        &dir,
+        &["plan", "x.toml", "--steps", "20", "--mode", "newton"],
+    );
+    stdout(&plan);
 }
 
 #[test]

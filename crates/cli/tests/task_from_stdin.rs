@@ -49,6 +49,14 @@ fn plan_reads_the_task_from_stdin() {
     assert_eq!(json["runs"][0]["steps"], 20, "{json}");
 }
 
+/// The README's `coop generate ring --arms 4 | coop plan -`, from the repository's root.
+#[test]
+fn a_generated_ring_pipes_into_plan() {
+    let generated = coop(&["generate", "ring", "--arms", "4"]);
+    let output = coop_with_stdin(&["plan", "-", "--steps", "20"], &generated.stdout);
+    assert!(stdout(&output).contains("20"));
+}
+
 #[test]
 fn check_reads_the_task_from_stdin() {
     stdout(&coop_with_stdin(
