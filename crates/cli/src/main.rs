@@ -71,7 +71,8 @@ enum Command {
         /// Joint angles are in degrees (prismatic joints stay in metres).
         #[arg(long)]
         deg: bool,
-        /// Print JSON: {"position": [x,y,z], "rotation": [[..],[..],[..]], "matrix": 4x4 rows}.
+        /// Print JSON: {"position": [x,y,z], "rotation": 3x3 rows, "matrix": 4x4 rows, "rpy": [r,p,y]
+        /// (rad, whatever --deg says), "quaternion": {"w","x","y","z"}}.
         #[arg(long)]
         json: bool,
     },

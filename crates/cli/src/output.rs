@@ -225,21 +225,32 @@ fn pose_line(pose: &Isometry3<f64>) -> String {
     )
 }
 
-/// JSON of a pose, the documented `coop fk --json` format.
+/// JSON of a pose, the documented `coop fk --json` format: SI units whatever `--deg` says.
 #[derive(Serialize)]
 pub struct PoseJson {
     position: [f64; 3],
     rotation: [[f64; 3]; 3],
     matrix: [[f64; 4]; 4],
+    /// Roll, pitch, yaw in radians, URDF's `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+    rpy: [f64; 3],
+    quaternion: QuaternionJson,
 }
 
-/// The pose as `{"position", "rotation", "matrix"}`, rows of matrices first.
+/// The pose as `{"position", "rotation", "matrix", "rpy", "quaternion"}`, rows of matrices
+/// first.
 pub fn pose_json(pose: &Isometry3<f64>) -> PoseJson {
     let m = pose.to_homogeneous();
+    let ToolPoseJson {
+        position,
+        rpy,
+        quaternion,
+    } = tool_pose_json(pose);
     PoseJson {
-        position: [m[(0, 3)], m[(1, 3)], m[(2, 3)]],
+        position,
         rotation: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
         matrix: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+        rpy,
+        quaternion,
     }
 }
 

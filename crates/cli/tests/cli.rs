@@ -93,6 +93,65 @@ fn fk_json_has_position_rotation_and_matrix() {
     assert_eq!(rotation[0][..], matrix[0][..3]);
 }
 
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)` and the quaternion's matrix (closed forms, written out here
+/// apart from the code under test) both give back `rotation`; the rpy stay in radians under
+/// `--deg`.
+#[test]
+fn fk_json_rpy_and_quaternion_give_the_rotation() {
+    let value = json(&coop(&[
+        "fk",
+        "robots/rx90l.toml",
+        "10",
+        "-35",
+        "70",
+        "20",
+        "45",
+        "-60",
+        "--deg",
+        "--json",
+    ]));
+    let rotation: Vec<Vec<f64>> = serde_json::from_value(value["rotation"].clone()).unwrap();
+    let [r, p, y]: [f64; 3] = serde_json::from_value(value["rpy"].clone()).unwrap();
+    let (sr, cr, sp, cp, sy, cy) = (r.sin(), r.cos(), p.sin(), p.cos(), y.sin(), y.cos());
+    let from_rpy = [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ];
+    let q = &value["quaternion"];
+    let [w, x, yq, z] = ["w", "x", "y", "z"].map(|k| q[k].as_f64().unwrap());
+    assert!((w * w + x * x + yq * yq + z * z - 1.0).abs() < 1e-12, "{q}");
+    let from_quaternion = [
+        [
+            1.0 - 2.0 * (yq * yq + z * z),
+            2.0 * (x * yq - w * z),
+            2.0 * (x * z + w * yq),
+        ],
+        [
+            2.0 * (x * yq + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (yq * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * yq),
+            2.0 * (yq * z + w * x),
+            1.0 - 2.0 * (x * x + yq * yq),
+        ],
+    ];
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!(
+                (from_rpy[i][j] - rotation[i][j]).abs() < 1e-12,
+                "rpy {i}{j}"
+            );
+            assert!(
+                (from_quaternion[i][j] - rotation[i][j]).abs() < 1e-12,
+                "quat {i}{j}"
+            );
+        }
+    }
+}
+
 #[test]
 fn fk_of_the_rx90l_at_zero_is_1605_mm_up() {
     let out = stdout(&coop(&[
