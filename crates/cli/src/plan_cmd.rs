@@ -94,7 +94,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.report {
         write_report(dir, args, &task, &list, &modes)?;
     }
-    print_runs(args.json, &task, runs)
+    print_runs(args.json, args.fastest, &task, runs)
 }
 
 /// Refuses the options that only make sense with another one.
@@ -270,14 +270,19 @@ fn write_report(
 }
 
 /// Prints the runs as JSON or as the title and table.
-fn print_runs(json: bool, task: &Task, runs: Vec<RunJson>) -> anyhow::Result<()> {
+fn print_runs(json: bool, fastest: bool, task: &Task, runs: Vec<RunJson>) -> anyhow::Result<()> {
     if json {
         print(&format!(
             "{}\n",
             serde_json::to_string_pretty(&RunsJson { runs })?
         ))
     } else {
-        print(&format!("{}\n{}", title(task), runs_table(task, &runs)))
+        let timing = fastest.then_some(runs.as_slice());
+        print(&format!(
+            "{}\n{}",
+            title(task, timing),
+            runs_table(task, &runs)
+        ))
     }
 }
 
@@ -337,7 +342,7 @@ fn auto_master(task: Task) -> anyhow::Result<Task> {
 /// in open-loop and newton modes, one table per mode.
 pub fn run_paper_example() -> anyhow::Result<()> {
     let task = Task::paper_example()?;
-    let mut text = format!("{}\n", title(&task));
+    let mut text = format!("{}\n", title(&task, None));
     let modes = [Mode::OpenLoop, Mode::Newton];
     let list: Vec<(usize, Mode)> = modes
         .iter()

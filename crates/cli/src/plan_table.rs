@@ -7,8 +7,9 @@ use coop::task::Task;
 
 use crate::run_json::RunJson;
 
-/// The line above the table: the task, its arms and master, the motion's frame and t_f.
-pub fn title(task: &Task) -> String {
+/// The line above the table: the task, its arms and master, the motion's frame and t_f: the
+/// task's, or with `fastest` (the runs of `--fastest`) the one they chose.
+pub fn title(task: &Task, fastest: Option<&[RunJson]>) -> String {
     let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
     let master = &task.arms[task.system.master()].name;
     let frame = match task.applied_to {
@@ -21,12 +22,26 @@ pub fn title(task: &Task) -> String {
         ""
     };
     format!(
-        "task {} ({}{embedded}): arms {} (master {master}), motion on {frame}, t_f = {} s",
+        "task {} ({}{embedded}): arms {} (master {master}), motion on {frame}, {}",
         task.name,
         task.source.display(),
         names.join(", "),
-        task.config.duration
+        duration(task.config.duration, fastest)
     )
+}
+
+/// `t_f = ... s`, or what `--fastest` chose: one t_f for every run, or one per run.
+fn duration(task_duration: f64, fastest: Option<&[RunJson]>) -> String {
+    let Some(runs) = fastest else {
+        return format!("t_f = {task_duration} s");
+    };
+    match runs {
+        [first, rest @ ..] if rest.iter().all(|r| r.duration_s == first.duration_s) => format!(
+            "t_f = {} s (--fastest; the task's {task_duration} s)",
+            figure(first.duration_s)
+        ),
+        _ => format!("t_f per run in the t_f column (--fastest; the task's {task_duration} s)"),
+    }
 }
 
 /// A plan error with the task, mode and N in front, and a hint where one helps.
@@ -40,7 +55,7 @@ pub fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow
     )
 }
 
-/// A figure for a person: 4 significant digits, scientific when small or large.
+/// A figure for a person: 4 significant digits, or 3 in scientific notation when small or large.
 fn figure(x: f64) -> String {
     let a = x.abs();
     if x == 0.0 {
@@ -83,7 +98,7 @@ pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
             figure(run.master_position_error_max_m * 1e3),
             figure(run.master_orientation_error_max_rad.to_degrees()),
         ];
-        row.extend(run.sigma_min.iter().map(|s| format!("{s:.4}")));
+        row.extend(run.sigma_min.iter().map(|&s| figure(s)));
         row.push(figure(run.duration_s));
         row.push(match (&run.first_violation, run.peak_speed_ratio) {
             (Some(_), _) => "crossed (see below)".into(),
