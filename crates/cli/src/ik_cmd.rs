@@ -3,7 +3,10 @@
 use anyhow::{Context, bail};
 use clap::Args;
 use coop::kinematics::ArmWorkspace;
-use coop::kinematics::ik::{Branch, BranchSolution, IkError, IkSettings, SphericalWristIk};
+use coop::kinematics::ik::{
+    Branch, BranchSolution, IkError, IkSettings, Singularity, SphericalWristIk,
+};
+use coop::kinematics::{ArmModel, JointKind};
 use coop::se3::{Isometry3, Translation3, UnitQuaternion};
 use serde::Serialize;
 
@@ -33,7 +36,8 @@ pub struct IkArgs {
     /// the numeric IK for arms without a closed form.
     #[arg(long, num_args = 1.., allow_negative_numbers = true, value_name = "Q")]
     near: Option<Vec<f64>>,
-    /// Print JSON: {"solutions": [{"q": [...], "branch": "...", "residual": r, "within_limits": b}]}.
+    /// Print JSON: {"units": [per joint], "solutions": [{"q": [...], "branch": "...",
+    /// "residual": r, "within_limits": b, "singular": ["shoulder" | "elbow" | "wrist", ...]}]}.
     #[arg(long)]
     json: bool,
 }
@@ -44,11 +48,62 @@ struct SolutionJson {
     branch: String,
     residual: f64,
     within_limits: bool,
+    /// The singularities of a closed-form solution (empty for numeric IK).
+    singular: Vec<&'static str>,
 }
 
 #[derive(Serialize)]
 struct SolutionsJson {
+    /// The unit of each entry of `q`: `rad` or `deg` (with --deg) for revolute joints, `m` for
+    /// prismatic ones.
+    units: Vec<&'static str>,
     solutions: Vec<SolutionJson>,
+}
+
+/// The unit of each joint value as printed.
+fn units(model: &ArmModel, deg: bool) -> Vec<&'static str> {
+    model
+        .joints()
+        .iter()
+        .map(|j| match (j.kind, deg) {
+            (JointKind::Prismatic, _) => "m",
+            (JointKind::Revolute, true) => "deg",
+            (JointKind::Revolute, false) => "rad",
+        })
+        .collect()
+}
+
+/// Words on standard error for what the solutions alone do not say: a singular solution is one
+/// of infinitely many, and `--all-branches` lists fewer than 8 when branches coincide or miss.
+fn notes(solutions: &[BranchSolution], all_branches: bool) -> Vec<String> {
+    let singular = solutions
+        .iter()
+        .fold(Singularity::default(), |acc, s| acc.union(s.singular));
+    let mut notes = Vec::new();
+    if all_branches && solutions.len() < Branch::ALL.len() {
+        let why = if singular.any() {
+            format!("the target is at a {singular}")
+        } else {
+            "the other branches cannot reach the target (joints 1 and 2 miss the wrist centre \
+             with that elbow, or the wrist misses the tool's direction)"
+                .to_owned()
+        };
+        notes.push(format!(
+            "{} of {} branches: {why}",
+            solutions.len(),
+            Branch::ALL.len()
+        ));
+    } else if !all_branches && (singular.shoulder || singular.wrist) {
+        let free = match (singular.shoulder, singular.wrist) {
+            (true, true) => "q1 and q4 are",
+            (true, false) => "q1 is",
+            _ => "q4 is",
+        };
+        notes.push(format!(
+            "the target is at a {singular}; {free} taken from --near (0 without it)"
+        ));
+    }
+    notes
 }
 
 /// Runs `coop ik`.
@@ -80,6 +135,9 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
             } else {
                 vec![solver.solve_nearest(&target, &reference)?]
             };
+            for note in notes(&chosen, args.all_branches) {
+                eprintln!("note: {note}");
+            }
             chosen
                 .into_iter()
                 .map(|s| SolutionJson {
@@ -87,6 +145,7 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
                     branch: s.branch.to_string(),
                     residual: s.residual,
                     within_limits: s.within_limits,
+                    singular: s.singular.names(),
                 })
                 .collect()
         }
@@ -105,6 +164,7 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
                     q: joint_values_to_user(&model, &q, args.deg),
                     branch: "numeric".into(),
                     residual: report.residual,
+                    singular: Vec::new(),
                 }],
                 Err(IkError::NotConverged {
                     best,
@@ -122,12 +182,13 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
         Err(error) => return Err(error.into()),
     };
 
+    let units = units(&model, args.deg);
     if args.json {
-        let text = serde_json::to_string_pretty(&SolutionsJson { solutions })?;
+        let text = serde_json::to_string_pretty(&SolutionsJson { units, solutions })?;
         print(&format!("{text}\n"))?;
     } else {
         let mut text = String::new();
-        let unit = if args.deg { "deg" } else { "rad" };
+        let unit = label(&units);
         for s in &solutions {
             let q: Vec<String> = s.q.iter().map(|v| format!("{v:.6}")).collect();
             let limits = if s.within_limits {
@@ -145,4 +206,12 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
         print(&text)?;
     }
     Ok(())
+}
+
+/// The unit label of a printed q: `rad`, or each joint's unit where they differ.
+fn label(units: &[&str]) -> String {
+    match units {
+        [first, rest @ ..] if rest.iter().all(|u| u == first) => (*first).to_owned(),
+        _ => units.join(", "),
+    }
 }

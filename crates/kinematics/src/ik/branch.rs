@@ -238,6 +238,73 @@ impl FromStr for Branch {
     }
 }
 
+/// The singular configurations a closed-form solution lies at (within `SINGULAR_TOL` of the
+/// arm's size, or of the workspace boundary for the elbow). At a shoulder or wrist singularity
+/// the solution is one of infinitely many: the free joint took the reference's value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Singularity {
+    /// The wrist centre is on axis 1: joint 1 is free (it turns the wrist centre about itself).
+    pub shoulder: bool,
+    /// The wrist centre is at the arm's full stretch or fold: elbow up and down coincide.
+    pub elbow: bool,
+    /// Axes 4 and 6 are aligned (joint 5 straight): only `q4 + q6` (or `q4 - q6`) is fixed.
+    pub wrist: bool,
+}
+
+impl Singularity {
+    /// Whether any of the three holds.
+    pub fn any(self) -> bool {
+        self.shoulder || self.elbow || self.wrist
+    }
+
+    /// The names of those that hold (`"shoulder"`, `"elbow"`, `"wrist"`), for JSON.
+    pub fn names(self) -> Vec<&'static str> {
+        [
+            (self.shoulder, "shoulder"),
+            (self.elbow, "elbow"),
+            (self.wrist, "wrist"),
+        ]
+        .into_iter()
+        .filter_map(|(holds, name)| holds.then_some(name))
+        .collect()
+    }
+
+    /// Both flags' union.
+    pub fn union(self, other: Singularity) -> Singularity {
+        Singularity {
+            shoulder: self.shoulder || other.shoulder,
+            elbow: self.elbow || other.elbow,
+            wrist: self.wrist || other.wrist,
+        }
+    }
+}
+
+impl fmt::Display for Singularity {
+    /// What each singularity means for the solutions, one clause each, joined by "; ".
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut clauses = Vec::new();
+        if self.shoulder {
+            clauses.push(
+                "shoulder singularity (the wrist centre is on axis 1): any q1 reaches the \
+                 target, with the other joints following it",
+            );
+        }
+        if self.elbow {
+            clauses.push(
+                "elbow singularity (the arm at full stretch or fold): elbow up and down coincide",
+            );
+        }
+        if self.wrist {
+            clauses.push(
+                "wrist singularity (joint 5 straight, axes 4 and 6 aligned): only q4 + q6 (or \
+                 q4 - q6) is fixed, so infinitely many (q4, q6) reach the target, and flip and \
+                 noflip coincide",
+            );
+        }
+        f.write_str(&clauses.join("; "))
+    }
+}
+
 /// One closed-form solution.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BranchSolution {
@@ -250,4 +317,7 @@ pub struct BranchSolution {
     pub residual: f64,
     /// `true` when every `q[k]` is inside joint `k`'s position limits.
     pub within_limits: bool,
+    /// The singularities `q` lies at; at a shoulder (wrist) singularity, q1 (q4) is the
+    /// reference's value (0 without one).
+    pub singular: Singularity,
 }

@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 use coop_se3::{Isometry3, Matrix6, Vector3, log_se3};
 
 use super::IkError;
-use super::branch::{Branch, BranchSolution, wrist_label};
+use super::branch::{Branch, BranchSolution, Singularity, wrist_label};
 use super::geometry::{LABEL_MARGIN, SphericalWristIk};
 use super::subproblems::{subproblem1, subproblem2, wrap_pi};
 use crate::jacobian::Frame;
@@ -169,7 +169,10 @@ impl SphericalWristIk<'_> {
             if only.is_some_and(|wanted| wanted != branch) {
                 continue;
             }
-            let solution = self.finish(&mut ws, base_from_tool, q, branch, !singular);
+            // A free joint set to its hint is not polished: Newton would move it.
+            let polish = !(singular.shoulder || singular.wrist);
+            let mut solution = self.finish(&mut ws, base_from_tool, q, branch, polish);
+            solution.singular = singular;
             match solutions.iter_mut().find(|s| s.branch == solution.branch) {
                 // Two solutions with one label: they coincide (a singularity); keep the better.
                 Some(existing) => {
@@ -184,8 +187,8 @@ impl SphericalWristIk<'_> {
         Ok(solutions)
     }
 
-    /// The unwrapped subproblem solutions (up to 8), each with `true` when a free joint was set
-    /// to its hint (a singular solution, not to be polished). With `only`, the solutions whose
+    /// The unwrapped subproblem solutions (up to 8), each with the singularities it lies at (a
+    /// free joint set to its hint at a shoulder or wrist singularity). With `only`, the solutions whose
     /// label clearly differs are left out as soon as it is known (the shoulder and elbow labels
     /// after step 3, the wrist label after step 4), so that the wrist of the other branches is
     /// not solved; "clearly" is a margin far above the rounding by which
@@ -197,7 +200,7 @@ impl SphericalWristIk<'_> {
         target: &Isometry3<f64>,
         hints: Hints,
         only: Option<Branch>,
-    ) -> Result<Vec<([f64; 6], bool)>, IkError> {
+    ) -> Result<Vec<([f64; 6], Singularity)>, IkError> {
         let [a1, a2, a3, a4, a5, a6] = &self.axes;
         let s = self.shoulder;
         let scale = self.length_scale;
@@ -210,7 +213,7 @@ impl SphericalWristIk<'_> {
         let v = wrist_target - s;
         let distance = v.norm();
 
-        let q3s = self.elbow_angles(&wrist_target, distance)?;
+        let (q3s, elbow_singular) = self.elbow_angles(&wrist_target, distance)?;
         let reach_tol = REACH_TOL * scale;
 
         let mut raw = Vec::with_capacity(8);
@@ -269,7 +272,12 @@ impl SphericalWristIk<'_> {
                     }
                     let r6 = (a4.rotation(q4) * a5.rotation(q5)).transpose() * r;
                     let q6 = subproblem1(&a6.w, &self.normal6, &(r6 * self.normal6));
-                    raw.push(([q1, q2, q3, q4, q5, q6], on_axis1 || singular));
+                    let flags = Singularity {
+                        shoulder: on_axis1,
+                        elbow: elbow_singular,
+                        wrist: singular,
+                    };
+                    raw.push(([q1, q2, q3, q4, q5, q6], flags));
                 }
             }
         }
@@ -282,12 +290,13 @@ impl SphericalWristIk<'_> {
     }
 
     /// Step 2 of the method: subproblem 3 on axis 3, the two `q3` that put the wrist centre at
-    /// `distance` from the shoulder point, or [`IkError::Unreachable`] when joint 3 cannot.
+    /// `distance` from the shoulder point, and whether that distance is at the boundary of what
+    /// joint 3 gives (they coincide), or [`IkError::Unreachable`] when joint 3 cannot.
     fn elbow_angles(
         &self,
         wrist_target: &Vector3<f64>,
         distance: f64,
-    ) -> Result<[f64; 2], IkError> {
+    ) -> Result<([f64; 2], bool), IkError> {
         let a3 = &self.axes[2];
         let s = self.shoulder;
         // |R3(q3)(c - p3) + p3 - s| = distance.
@@ -314,7 +323,9 @@ impl SphericalWristIk<'_> {
         let cos_phi = ((ru * ru + rv * rv - planar2) / (2.0 * ru * rv)).clamp(-1.0, 1.0);
         let phi = cos_phi.acos();
         let theta0 = f64::atan2(w3.dot(&u3.cross(&v3)), u3.dot(&v3));
-        Ok([theta0 - phi, theta0 + phi])
+        let boundary =
+            (distance - d_max).abs() <= reach_tol || (distance - d_min).abs() <= reach_tol;
+        Ok(([theta0 - phi, theta0 + phi], boundary))
     }
 
     /// Measures (and if needed and allowed, polishes) one raw solution, wrapped into the limits,
@@ -353,6 +364,7 @@ impl SphericalWristIk<'_> {
             branch,
             residual,
             within_limits: self.model.within_limits(&q),
+            singular: Singularity::default(),
         }
     }
 

@@ -11,7 +11,7 @@ mod geometry;
 mod numeric;
 mod subproblems;
 
-pub use branch::{Branch, BranchSolution, Elbow, Shoulder, Wrist};
+pub use branch::{Branch, BranchSolution, Elbow, Shoulder, Singularity, Wrist};
 pub use geometry::SphericalWristIk;
 pub use numeric::{IkReport, IkSettings};
 
