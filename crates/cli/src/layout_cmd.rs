@@ -94,6 +94,10 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
         ranking_table(&task, &axes, &evaluations, &ranking, args.top, &own)
     );
     text += &comparison(&evaluations, &ranking, &own);
+    text += &infeasible_line(&evaluations);
+    if let Some(&best) = ranking.first() {
+        text += &edge_line(&axes, &evaluations[best].values);
+    }
     if let (Some(file), Some(&best)) = (&args.write, ranking.first()) {
         let best = &evaluations[best];
         write_task(
@@ -106,10 +110,51 @@ pub fn run(args: &LayoutArgs) -> anyhow::Result<()> {
         text += &format!("wrote the best layout to {}\n", file.display());
     }
     crate::stdout::print(&text)?;
-    if args.write.is_some() && ranking.is_empty() {
-        bail!("--write: no feasible layout on this grid, nothing written");
+    // No feasible layout is a failed search, with or without --write (docs/task-format.md).
+    if ranking.is_empty() {
+        let written = if args.write.is_some() {
+            ", nothing written"
+        } else {
+            ""
+        };
+        bail!("no feasible layout on this grid{written}");
     }
     Ok(())
+}
+
+/// How many candidates are infeasible, by reason (empty when none is).
+fn infeasible_line(evaluations: &[Evaluation]) -> String {
+    let counts = layout::infeasible_counts(evaluations);
+    if counts.is_empty() {
+        return String::new();
+    }
+    let total: usize = counts.iter().map(|(_, n)| n).sum();
+    let parts: Vec<String> = counts.iter().map(|(r, n)| format!("{n} {r}")).collect();
+    format!("infeasible: {total} ({})\n", parts.join(", "))
+}
+
+/// A note when the best layout lies on the grid's edge: the optimum may lie beyond it.
+fn edge_line(axes: &[LayoutAxis], best: &[f64]) -> String {
+    let edges: Vec<String> = layout::on_edge(axes, best)
+        .into_iter()
+        .map(|k| {
+            let (axis, value) = (&axes[k], best[k]);
+            let (first, last) = (axis.values[0], axis.values[axis.values.len() - 1]);
+            let side = if value == first { "first" } else { "last" };
+            format!(
+                "{} = {value:.4} (its {side} value; the grid spans {first:.4} to {last:.4})",
+                axis.name
+            )
+        })
+        .collect();
+    if edges.is_empty() {
+        return String::new();
+    }
+    format!(
+        "the best layout lies on the grid's edge in {}: widen the grid there, a better one may \
+         lie beyond\n",
+        edges.join(" and ")
+    )
 }
 
 /// Checks --steps, and refuses an existing --write file without --force before the search runs.
@@ -184,7 +229,12 @@ fn ranking_table(
                 row.push(format!("{score:.4}"));
                 row.extend(sigmas.iter().map(|s| format!("{s:.4}")));
             }
-            _ => row.push(e.infeasible.clone().unwrap_or_default()),
+            _ => row.push(
+                e.infeasible
+                    .as_ref()
+                    .map(ToString::to_string)
+                    .unwrap_or_default(),
+            ),
         }
         row
     };

@@ -159,3 +159,101 @@ fn bad_grids_are_refused_with_the_item_at_fault() {
         assert!(stderr.contains(expected), "{grid}: {stderr}");
     }
 }
+
+/// The line of `out` that starts with `prefix`, if any.
+fn line<'a>(out: &'a str, prefix: &str) -> Option<&'a str> {
+    out.lines().find(|l| l.starts_with(prefix))
+}
+
+#[test]
+fn a_best_layout_on_the_grids_edge_is_said_to_be_there_and_an_inner_one_is_not() {
+    // h from 3.4 to 3.8 with b at the task's 0.2: the best is h = 3.4, the first value.
+    let edge = stdout(&coop(&[
+        "layout",
+        "tasks/paper-rx90l.toml",
+        "--grid",
+        "h=3.4:3.8:3",
+    ]));
+    let note =
+        line(&edge, "the best layout lies on the grid's edge").unwrap_or_else(|| panic!("{edge}"));
+    assert!(note.contains("h = 3.4000 (its first value"), "{note}");
+    // The score peaks between h = 3.4 and 3.6 (h = 3.5 beats both on this task): an inner best
+    // gets no note.
+    let inner = stdout(&coop(&[
+        "layout",
+        "tasks/paper-rx90l.toml",
+        "--grid",
+        "h=3.4:3.6:3",
+    ]));
+    let best_h: f64 = inner
+        .lines()
+        .find(|l| l.starts_with("│ 1 "))
+        .unwrap()
+        .split('┆')
+        .nth(1)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(best_h > 3.4 && best_h < 3.6, "{inner}");
+    assert!(
+        line(&inner, "the best layout lies on the grid's edge").is_none(),
+        "{inner}"
+    );
+}
+
+#[test]
+fn infeasible_candidates_are_counted_by_reason() {
+    let out = stdout(&coop(&[
+        "layout",
+        "tasks/paper-rx90l.toml",
+        "--grid",
+        "h=2.0:3.4:8",
+    ]));
+    let first = out.lines().next().unwrap();
+    let feasible: usize = first
+        .split(", ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let note = line(&out, "infeasible: ").unwrap_or_else(|| panic!("{out}"));
+    // `infeasible: TOTAL (N1 REASON1, N2 REASON2...)`: the parts add up to the total, and with
+    // the feasible ones to the grid's 8.
+    let (total, parts) = note["infeasible: ".len()..].split_once(" (").unwrap();
+    let total: usize = total.parse().unwrap();
+    let sum: usize = parts
+        .trim_end_matches(')')
+        .split(", ")
+        .map(|p| p.split(' ').next().unwrap().parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(sum, total, "{note}");
+    assert_eq!(total + feasible, 8, "{first} / {note}");
+    assert!(note.contains("position limit"), "{note}");
+}
+
+#[test]
+fn no_feasible_layout_fails_with_or_without_write() {
+    let grid = "h=0.1:0.3:3";
+    let stderr = failure(&coop(&["layout", "tasks/paper-rx90l.toml", "--grid", grid]));
+    assert!(
+        stderr.contains("no feasible layout on this grid"),
+        "{stderr}"
+    );
+    let dir = scratch("layout-none-feasible");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("best.toml");
+    let stderr = failure(&coop(&[
+        "layout",
+        "tasks/paper-rx90l.toml",
+        "--grid",
+        grid,
+        "--write",
+        file.to_str().unwrap(),
+    ]));
+    assert!(stderr.contains("nothing written"), "{stderr}");
+    assert!(!file.exists());
+}

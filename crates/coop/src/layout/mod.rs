@@ -9,8 +9,10 @@
 //! and run on rayon's threads; results come back in grid order, so the ranking is the same on any
 //! number of threads (there is no randomness to seed).
 
-use coop_grasp::CooperativeSystem;
-use coop_planner::{LimitCheck, Mode, PlannerConfig, Problem, Run, plan};
+mod evaluate;
+
+pub use evaluate::{Evaluation, Infeasible, evaluate, infeasible_counts, on_edge, ranking, search};
+
 use coop_se3::{Isometry3, UnitQuaternion};
 
 use crate::task::Task;
@@ -250,125 +252,6 @@ pub fn bases(task: &Task, axes: &[LayoutAxis], values: &[f64]) -> Vec<Isometry3<
         }
     }
     bases
-}
-
-/// How one candidate did.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Evaluation {
-    /// Its coordinates, one per axis.
-    pub values: Vec<f64>,
-    /// Each arm's smallest `sigma_min` along the path (exact), when the plan ran.
-    pub sigma_min: Option<Vec<f64>>,
-    /// Why it is not feasible (unreachable, singular, a limit crossed), or `None`.
-    pub infeasible: Option<String>,
-}
-
-impl Evaluation {
-    /// The score: the smallest `sigma_min` of any arm, for a feasible candidate.
-    pub fn score(&self) -> Option<f64> {
-        match (&self.infeasible, &self.sigma_min) {
-            (None, Some(s)) => s.iter().copied().reduce(f64::min),
-            _ => None,
-        }
-    }
-}
-
-/// Plans `task` with its arms' bases at `bases` (newton mode, `steps` steps) and checks the
-/// joint limits.
-pub fn evaluate(
-    task: &Task,
-    bases: &[Isometry3<f64>],
-    steps: usize,
-    values: Vec<f64>,
-) -> Evaluation {
-    let infeasible = |reason: String| Evaluation {
-        values: values.clone(),
-        sigma_min: None,
-        infeasible: Some(reason),
-    };
-    let arms = task
-        .system
-        .arms()
-        .iter()
-        .zip(bases)
-        .map(|(arm, base)| {
-            let mut arm = arm.clone();
-            arm.world_from_base = *base;
-            arm
-        })
-        .collect();
-    let grasps = (0..task.system.len())
-        .map(|i| *task.system.master_grasp_from_grasp(i))
-        .collect();
-    let system = match CooperativeSystem::new(arms, task.system.master(), grasps) {
-        Ok(system) => system,
-        Err(e) => return infeasible(e.to_string()),
-    };
-    let config = PlannerConfig {
-        // The check below reports limits crossed with their instant; the planner need not stop.
-        check_joint_limits: false,
-        ..task.config
-    };
-    let mut check = LimitCheck::new(&system);
-    let problem = Problem {
-        system: &system,
-        ..task.problem()
-    };
-    let run = Run {
-        steps,
-        mode: Mode::Newton,
-    };
-    match plan(&problem, run, &config, &mut check) {
-        Err(e) => infeasible(crate::error_chain(&e)),
-        Ok(summary) => Evaluation {
-            values: values.clone(),
-            infeasible: check.first_violation().map(|v| {
-                format!(
-                    "arm `{}` joint {} {} limit at t = {:.3} s",
-                    task.arms[v.arm].name,
-                    v.joint,
-                    v.kind.as_str(),
-                    v.t
-                )
-            }),
-            sigma_min: Some(summary.sigma_min),
-        },
-    }
-}
-
-/// Every candidate of the grid, evaluated on rayon's threads (`progress` is called once per
-/// candidate done), in grid order.
-pub fn search(
-    task: &Task,
-    axes: &[LayoutAxis],
-    steps: usize,
-    progress: &(dyn Fn() + Sync),
-) -> Vec<Evaluation> {
-    use rayon::prelude::*;
-    (0..candidate_count(axes))
-        .into_par_iter()
-        .map(|index| {
-            let values = candidate(axes, index);
-            let evaluation = evaluate(task, &bases(task, axes, &values), steps, values);
-            progress();
-            evaluation
-        })
-        .collect()
-}
-
-/// The indices of the feasible candidates, best first (a higher score; equal scores in grid
-/// order).
-pub fn ranking(evaluations: &[Evaluation]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..evaluations.len())
-        .filter(|&i| evaluations[i].score().is_some())
-        .collect();
-    order.sort_by(|&a, &b| {
-        let (sa, sb) = (evaluations[a].score(), evaluations[b].score());
-        sb.partial_cmp(&sa)
-            .unwrap_or(std::cmp::Ordering::Equal)
-            .then(a.cmp(&b))
-    });
-    order
 }
 
 /// `base = { xyz = [..], rpy_deg = [..] }` as a TOML inline table for `pose`.
