@@ -218,7 +218,10 @@ pub enum InitialError {
     #[error(transparent)]
     Ik(#[from] IkError),
     /// A branch was asked for an arm without a closed-form IK.
-    #[error("branch {branch} asked, but the closed-form IK does not apply")]
+    #[error(
+        "branch {branch} asked, but the closed-form IK does not apply (InitialConfiguration::Near \
+         uses the numeric IK)"
+    )]
     NoClosedForm {
         /// The branch asked for.
         branch: Branch,

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use coop_kinematics::ik::Branch;
+use coop_kinematics::ik::{Branch, SphericalWristIk};
 use coop_kinematics::{
     ArmModel, ChainSelection, JointKind, RobotFileError, RobotFileErrorKind, arm_from_dh_toml_str,
     arm_from_urdf_str, load_robot, robots,
@@ -137,6 +137,18 @@ pub(super) fn initial_configuration(
         let branch: Branch = text.parse().map_err(|e: String| {
             field_error(format!("{at}.branch"), name, format!("unknown branch: {e}"))
         })?;
+        // Said here, once for the task, rather than by every run's Step 0.
+        if let Err(e) = SphericalWristIk::new(model) {
+            return Err(field_error(
+                format!("{at}.branch"),
+                name,
+                format!(
+                    "branch `{branch}` is a branch of the closed-form IK, which does not apply \
+                     here ({e}); give `near` or `near_deg` (the numeric IK from that \
+                     configuration) or `q`/`q_deg` instead"
+                ),
+            ));
+        }
         return Ok(InitialConfiguration::Branch(branch));
     }
     let choice = [
