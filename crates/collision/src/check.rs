@@ -1,0 +1,236 @@
+//! The check along a plan: distances of the pairs at its instants, and between instants a proved
+//! bound on how far any point can move (Schwarzer, Saha and Latombe, "Exact collision checking of
+//! robot paths", 2002), so that a segment is subdivided only where the bound reaches the
+//! clearance, and an instant is skipped while the clearance left over from the last one covers
+//! the motion since.
+
+use coop_kinematics::ArmWorkspace;
+use coop_se3::Isometry3;
+
+use crate::body::Attachment;
+use crate::distance::{lower_bound, signed_distance};
+use crate::report::{Accumulator, CollisionReport};
+use crate::scene::Scene;
+
+/// Subdivision levels of a segment at most: a contact is located to 2^-12 of a segment, and a
+/// pair that the bound cannot clear at 2^-16 of a segment counts as touching there.
+const LOCATE_DEPTH: u32 = 12;
+const PROVE_DEPTH: u32 = 16;
+
+/// Which joint frames a query reads: the current instant's, or those of a point inside the
+/// segment.
+#[derive(Clone, Copy)]
+enum At {
+    Now,
+    Inside,
+}
+
+/// Checks a plan instant by instant ([`Checker::visit`]); allocates nothing after
+/// [`Checker::new`].
+#[derive(Debug)]
+pub struct Checker<'s> {
+    scene: &'s Scene,
+    now: Vec<ArmWorkspace>,
+    fresh: Vec<bool>,
+    inside: Vec<ArmWorkspace>,
+    q_inside: Vec<Vec<f64>>,
+    q_prev: Vec<Vec<f64>>,
+    q_now: Vec<Vec<f64>>,
+    t_prev: f64,
+    t_now: f64,
+    started: bool,
+    /// Per pair: a lower bound of (distance - margin) at the previous instant.
+    lower: Vec<f64>,
+    /// Per body: how far any of its points can move during the current segment.
+    motion: Vec<f64>,
+    acc: Accumulator,
+    evaluations: u64,
+}
+
+impl<'s> Checker<'s> {
+    /// A checker of `scene`, before the plan's first instant.
+    pub fn new(scene: &'s Scene) -> Self {
+        let ws: Vec<ArmWorkspace> = scene
+            .arms
+            .iter()
+            .map(|a| ArmWorkspace::new(&a.model))
+            .collect();
+        let q: Vec<Vec<f64>> = scene
+            .arms
+            .iter()
+            .map(|a| vec![0.0; a.model.dof()])
+            .collect();
+        Checker {
+            scene,
+            now: ws.clone(),
+            fresh: vec![false; scene.arms.len()],
+            inside: ws,
+            q_inside: q.clone(),
+            q_prev: q.clone(),
+            q_now: q,
+            t_prev: 0.0,
+            t_now: 0.0,
+            started: false,
+            lower: vec![0.0; scene.pairs.len()],
+            motion: vec![0.0; scene.bodies.len()],
+            acc: Accumulator::new(scene.pairs.len()),
+            evaluations: 0,
+        }
+    }
+
+    /// The plan's next instant: time `t` and every arm's configuration (in the scene's arm
+    /// order). The first call checks every pair; each later one the segment from the previous
+    /// instant.
+    pub fn visit<Q: AsRef<[f64]>>(&mut self, t: f64, q: &[Q]) {
+        for (to, from) in self.q_now.iter_mut().zip(q) {
+            to.copy_from_slice(from.as_ref());
+        }
+        self.t_now = t;
+        self.fresh.fill(false);
+        if !self.started {
+            self.started = true;
+            for p in 0..self.scene.pairs.len() {
+                self.lower[p] = self.measure(p, At::Now, t);
+            }
+        } else {
+            self.segment_motion();
+            for p in 0..self.scene.pairs.len() {
+                self.advance(p);
+            }
+        }
+        std::mem::swap(&mut self.q_prev, &mut self.q_now);
+        self.t_prev = t;
+    }
+
+    /// The results so far.
+    pub fn report(&self) -> CollisionReport {
+        self.acc.report(self.scene, self.evaluations)
+    }
+
+    /// One pair over the segment: skipped when its clearance left over covers the motion and
+    /// cannot be the closest, else measured at the instant and, where the bound does not clear
+    /// the segment's inside, subdivided.
+    fn advance(&mut self, p: usize) {
+        let (a, b) = self.scene.pairs[p];
+        let motion = self.motion[a] + self.motion[b];
+        let left = self.lower[p] - motion;
+        if left > 0.0 && left + self.scene.margin >= self.acc.min_clearance() {
+            self.lower[p] = left;
+            return;
+        }
+        let before = self.lower[p];
+        let now = self.measure(p, At::Now, self.t_now);
+        if before > 0.0 && now > 0.0 && before + now <= motion {
+            self.subdivide(p, (0.0, before), (1.0, now), motion, 0);
+        }
+        self.lower[p] = now;
+    }
+
+    /// Bisects `[s0, s1]` of the segment (ends with their lower bounds) until the bound
+    /// clears each part or a contact is found; the earlier half first, so the first contact
+    /// is located.
+    fn subdivide(
+        &mut self,
+        p: usize,
+        (s0, l0): (f64, f64),
+        (s1, l1): (f64, f64),
+        motion: f64,
+        depth: u32,
+    ) {
+        let reach = motion * (s1 - s0);
+        if l0 + l1 > reach {
+            return;
+        }
+        let s = (s0 + s1) / 2.0;
+        let t = self.t_prev + s * (self.t_now - self.t_prev);
+        if depth >= PROVE_DEPTH {
+            // The bound cannot tell: count it as touching (the margin reached) here.
+            self.acc.record(p, t, self.scene.margin, self.scene.margin);
+            return;
+        }
+        let (a, b) = self.scene.pairs[p];
+        for arm in [a, b]
+            .into_iter()
+            .filter_map(|x| self.scene.bodies[x].attachment.arm())
+        {
+            for ((q, &q0), &q1) in self.q_inside[arm]
+                .iter_mut()
+                .zip(&self.q_prev[arm])
+                .zip(&self.q_now[arm])
+            {
+                *q = q0 + s * (q1 - q0);
+            }
+            let model = &self.scene.arms[arm].model;
+            // A blend of two valid configurations has the arm's joint count: FK cannot fail.
+            let _ = model.forward_kinematics(&mut self.inside[arm], &self.q_inside[arm]);
+        }
+        let mid = self.measure(p, At::Inside, t);
+        if mid <= 0.0 {
+            if l0 > 0.0 && depth < LOCATE_DEPTH {
+                self.subdivide(p, (s0, l0), (s, 0.0), motion, depth + 1);
+            }
+            return;
+        }
+        self.subdivide(p, (s0, l0), (s, mid), motion, depth + 1);
+        self.subdivide(p, (s, mid), (s1, l1), motion, depth + 1);
+    }
+
+    /// A lower bound of the pair's (distance - margin): from the bounding spheres when they
+    /// alone keep the pair clear of the margin and of the closest so far, else the exact signed
+    /// distance, recorded.
+    fn measure(&mut self, p: usize, at: At, t: f64) -> f64 {
+        let (a, b) = self.scene.pairs[p];
+        let (pa, pb) = (self.frame(a, at), self.frame(b, at));
+        let (ba, bb) = (&self.scene.bodies[a], &self.scene.bodies[b]);
+        let margin = self.scene.margin;
+        let rough = lower_bound(ba, &pa, bb, &pb);
+        if rough > margin && rough >= self.acc.min_clearance() {
+            return rough - margin;
+        }
+        self.evaluations += 1;
+        let d = signed_distance(ba, &pa, bb, &pb);
+        self.acc.record(p, t, d, margin);
+        d - margin
+    }
+
+    /// The world pose of body `x`'s attachment frame.
+    fn frame(&mut self, x: usize, at: At) -> Isometry3<f64> {
+        let body = &self.scene.bodies[x];
+        let Some(arm) = body.attachment.arm() else {
+            return Isometry3::identity();
+        };
+        let base = self.scene.arms[arm].world_from_base;
+        if matches!(at, At::Now) && !self.fresh[arm] {
+            let model = &self.scene.arms[arm].model;
+            let _ = model.forward_kinematics(&mut self.now[arm], &self.q_now[arm]);
+            self.fresh[arm] = true;
+        }
+        let ws = match at {
+            At::Now => &self.now[arm],
+            At::Inside => &self.inside[arm],
+        };
+        match body.attachment {
+            Attachment::World => Isometry3::identity(),
+            Attachment::Base { .. } => base,
+            Attachment::Link { joint, .. } => base * ws.base_from_joint(joint),
+            Attachment::Tool { .. } => base * ws.base_from_tool(),
+        }
+    }
+
+    /// Every body's motion bound over the segment: `sum_j |dq_j| reach_j` over the joints that
+    /// move it (the length of any of its points' paths under linear joint interpolation).
+    fn segment_motion(&mut self) {
+        for (motion, body) in self.motion.iter_mut().zip(&self.scene.bodies) {
+            *motion = match body.attachment.arm() {
+                None => 0.0,
+                Some(arm) => body
+                    .reach
+                    .iter()
+                    .zip(&self.q_prev[arm])
+                    .zip(&self.q_now[arm])
+                    .map(|((r, a), b)| r * (b - a).abs())
+                    .sum(),
+            };
+        }
+    }
+}
