@@ -12,6 +12,11 @@ use crate::distance::{lower_bound, signed_distance};
 use crate::report::{Accumulator, CollisionReport};
 use crate::scene::Scene;
 
+/// The reported smallest clearance is exact to this fraction: a pair whose lower bound stays
+/// above `1 - CLEARANCE_TOLERANCE` times the smallest clearance so far (and above the margin) is
+/// not measured again, which is what lets the check skip instants where the clearance is large.
+pub const CLEARANCE_TOLERANCE: f64 = 0.01;
+
 /// Subdivision levels of a segment at most: a contact is located to 2^-12 of a segment, and a
 /// pair that the bound cannot clear at 2^-16 of a segment counts as touching there.
 const LOCATE_DEPTH: u32 = 12;
@@ -114,13 +119,15 @@ impl<'s> Checker<'s> {
         let (a, b) = self.scene.pairs[p];
         let motion = self.motion[a] + self.motion[b];
         let left = self.lower[p] - motion;
-        if left > 0.0 && left + self.scene.margin >= self.acc.min_clearance() {
+        if left > 0.0 && left + self.scene.margin >= self.floor() {
             self.lower[p] = left;
             return;
         }
         let before = self.lower[p];
         let now = self.measure(p, At::Now, self.t_now);
-        if before > 0.0 && now > 0.0 && before + now <= motion {
+        // Clear before and not provably clear inside, or clear before and in contact now (then
+        // the bisection locates the first contact).
+        if before > 0.0 && (now <= 0.0 || before + now <= motion) {
             self.subdivide(p, (0.0, before), (1.0, now), motion, 0);
         }
         self.lower[p] = now;
@@ -184,13 +191,24 @@ impl<'s> Checker<'s> {
         let (ba, bb) = (&self.scene.bodies[a], &self.scene.bodies[b]);
         let margin = self.scene.margin;
         let rough = lower_bound(ba, &pa, bb, &pb);
-        if rough > margin && rough >= self.acc.min_clearance() {
+        if rough > margin && rough >= self.floor() {
             return rough - margin;
         }
         self.evaluations += 1;
         let d = signed_distance(ba, &pa, bb, &pb);
         self.acc.record(p, t, d, margin);
         d - margin
+    }
+
+    /// The clearance below which a pair must be measured to keep the smallest one exact to
+    /// [`CLEARANCE_TOLERANCE`].
+    fn floor(&self) -> f64 {
+        let min = self.acc.min_clearance();
+        if min > 0.0 {
+            (1.0 - CLEARANCE_TOLERANCE) * min
+        } else {
+            min
+        }
     }
 
     /// The world pose of body `x`'s attachment frame.

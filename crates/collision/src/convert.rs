@@ -45,7 +45,8 @@ mod tests {
         );
         let p = Vector3::new(-0.7, 0.2, 1.9);
         let mapped = pose(&iso).transform_point(vector(&p));
-        assert_relative_eq!(vector3(mapped), iso * p, epsilon = 1e-15);
+        let want = (iso * nalgebra::Point3::from(p)).coords;
+        assert_relative_eq!(vector3(mapped), want, epsilon = 1e-15);
         let back = isometry(&pose(&iso));
         assert_relative_eq!(back.to_homogeneous(), iso.to_homogeneous(), epsilon = 1e-15);
     }

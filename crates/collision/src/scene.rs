@@ -171,7 +171,7 @@ fn prepare(body: &Body, arms: &[SceneArm]) -> Result<Prepared, CollisionError> {
         parts.push((frame_from_shape * shape_from_parry, parry));
         let s = shape.bounding_sphere();
         spheres.push(BoundingSphere {
-            centre: frame_from_shape * nalgebra::Point3::from(s.centre).coords,
+            centre: (frame_from_shape * nalgebra::Point3::from(s.centre)).coords,
             radius: s.radius,
         });
         floor |= matches!(shape, crate::shape::Shape::HalfSpace);
@@ -183,7 +183,7 @@ fn prepare(body: &Body, arms: &[SceneArm]) -> Result<Prepared, CollisionError> {
             let model = &arms[arm].model;
             let last_from_tool = model.last_from_flange() * model.flange_from_tool();
             let in_last = BoundingSphere {
-                centre: last_from_tool * nalgebra::Point3::from(sphere.centre).coords,
+                centre: (last_from_tool * nalgebra::Point3::from(sphere.centre)).coords,
                 radius: sphere.radius,
             };
             reach(&arms[arm], model.dof() - 1, &in_last)?

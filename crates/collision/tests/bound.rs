@@ -1,0 +1,141 @@
+//! The motion bound never misses a contact: random arms of capsule links sweep a segment past a
+//! sphere; wherever dense sampling of the segment (1,000 samples, distances in closed form:
+//! point to segment) finds the sphere closer than the margin, the checker reports a collision,
+//! and where it reports one, sampling finds the pair at least within the bound's resolution.
+
+#![allow(clippy::unwrap_used)]
+
+use coop_collision::{Attachment, Body, Checker, Role, Scene, SceneArm, Shape, link_capsules};
+use coop_kinematics::{
+    ArmModel, ArmWorkspace, DhConvention, DhJoint, DhTable, JointKind, JointLimits,
+};
+use coop_se3::{Isometry3, Vector3};
+use proptest::prelude::*;
+
+fn arm(rows: &[(f64, f64, f64)]) -> ArmModel {
+    let joints = rows
+        .iter()
+        .enumerate()
+        .map(|(k, &(a, alpha, d))| DhJoint {
+            name: format!("j{}", k + 1),
+            kind: JointKind::Revolute,
+            a,
+            alpha,
+            d,
+            theta: 0.0,
+            limits: JointLimits::UNBOUNDED,
+        })
+        .collect();
+    DhTable {
+        name: "random".into(),
+        convention: DhConvention::Standard,
+        joints,
+        base_from_frame0: Isometry3::identity(),
+        flange_from_tool: Isometry3::identity(),
+        source: String::new(),
+    }
+    .to_model()
+    .unwrap()
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+fn point_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let s = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+    (p - (a + s * ab)).norm()
+}
+
+/// The smallest signed distance between the links and the sphere at `q`, in closed form.
+fn closest(model: &ArmModel, links: &[Body], q: &[f64], centre: &Vector3<f64>, radius: f64) -> f64 {
+    let mut ws = ArmWorkspace::new(model);
+    model.forward_kinematics(&mut ws, q).unwrap();
+    let mut best = f64::INFINITY;
+    for body in links {
+        let Attachment::Link { joint, .. } = body.attachment else {
+            unreachable!()
+        };
+        let frame = ws.base_from_joint(joint);
+        for (pose, shape) in &body.parts {
+            let Shape::Capsule { a, b, radius: r } = shape else {
+                unreachable!()
+            };
+            let (a, b) = (
+                frame * pose * nalgebra::Point3::from(*a),
+                frame * pose * nalgebra::Point3::from(*b),
+            );
+            best = best.min(point_segment(centre, &a.coords, &b.coords) - r - radius);
+        }
+    }
+    best
+}
+
+fn lerp(q0: &[f64], q1: &[f64], s: f64) -> Vec<f64> {
+    q0.iter().zip(q1).map(|(a, b)| a + s * (b - a)).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_bound_never_misses_a_contact_that_dense_sampling_finds(
+        rows in prop::collection::vec((-0.6..0.6f64, -1.6..1.6f64, -0.5..0.5f64), 3),
+        radii in prop::collection::vec(0.02..0.08f64, 3),
+        q0 in prop::collection::vec(-3.0..3.0f64, 3),
+        dq in prop::collection::vec(-0.6..0.6f64, 3),
+        s_near in 0.0..1.0f64,
+        offset in -0.03..0.08f64,
+        direction in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+        sphere_radius in 0.02..0.1f64,
+        margin in prop_oneof![Just(0.0), 0.0..0.02f64],
+    ) {
+        let model = arm(&rows);
+        let links = link_capsules(&model, 0, "R", &radii).unwrap();
+        prop_assume!(!links.is_empty());
+        let q1: Vec<f64> = q0.iter().zip(&dq).map(|(a, d)| a + d).collect();
+        // A sphere near the path: off the arm's tip-most joint origin at s_near, in a random
+        // direction, at a random distance around contact.
+        let mut ws = ArmWorkspace::new(&model);
+        model.forward_kinematics(&mut ws, &lerp(&q0, &q1, s_near)).unwrap();
+        let dir = Vector3::new(direction.0, direction.1, direction.2);
+        prop_assume!(dir.norm() > 0.1);
+        let near = ws.joint_origins().last().unwrap();
+        let centre = near + dir.normalize() * (radii[2] + sphere_radius + offset);
+        let sphere = Body {
+            name: "obstacle:ball".into(),
+            attachment: Attachment::World,
+            role: Role::Obstacle,
+            parts: vec![(Isometry3::translation(centre.x, centre.y, centre.z), Shape::Sphere { radius: sphere_radius })],
+        };
+        let mut bodies = links.clone();
+        bodies.push(sphere);
+        let arms = vec![SceneArm { name: "R".into(), model: model.clone(), world_from_base: Isometry3::identity() }];
+        let scene = Scene::new(arms, &bodies, &[], margin).unwrap();
+        let mut checker = Checker::new(&scene);
+        checker.visit(0.0, &[&q0[..]]);
+        checker.visit(1.0, &[&q1[..]]);
+        let report = checker.report();
+        let touching: Vec<_> = report.collisions.iter().filter(|c| c.a == "obstacle:ball" || c.b == "obstacle:ball").collect();
+
+        let samples: Vec<(f64, f64)> = (0..=1000)
+            .map(|k| {
+                let s = k as f64 / 1000.0;
+                (s, closest(&model, &links, &lerp(&q0, &q1, s), &centre, sphere_radius))
+            })
+            .collect();
+        let (s_min, d_min) = samples.iter().copied().fold((0.0, f64::INFINITY), |b, x| if x.1 < b.1 { x } else { b });
+        if d_min < margin {
+            prop_assert!(!touching.is_empty(), "sampling finds {d_min:e} < margin {margin} at s = {s_min}, the check nothing: {report:?} {:?}", scene.pairs().collect::<Vec<_>>());
+            // Located within one segment (here the whole plan is one segment) and no later
+            // than sampling's first.
+            let first = samples.iter().find(|x| x.1 < margin).unwrap().0;
+            prop_assert!(touching[0].t_first <= first + 1e-3, "{} vs {first}", touching[0].t_first);
+        }
+        if !touching.is_empty() {
+            // A reported contact is real: the closest sampled approach is within the motion
+            // over 1/1000 of the segment of the margin.
+            let reach: f64 = 3.0 * 1.8; // three links of at most (0.6 + 0.5 + 0.08) m each, past the tip
+            let resolution = reach * dq.iter().map(|d| d.abs()).sum::<f64>() / 1000.0;
+            prop_assert!(d_min < margin + resolution, "check says contact, sampling {d_min:e}");
+        }
+    }
+}
