@@ -1,10 +1,11 @@
 //! Bodies: named rigid parts attached to the world, to an arm's base, to one of its joints or to
-//! its tool; and the capsules a DH table's links get.
+//! its tool; an arm's bodies from its robot file's collision geometry.
 
-use coop_kinematics::ArmModel;
-use coop_se3::{Isometry3, Vector3};
+use coop_kinematics::{ArmModel, GeometryShape};
+use coop_se3::Isometry3;
 
 use crate::error::CollisionError;
+use crate::mesh::{MeshPaths, mesh_vertices};
 use crate::shape::Shape;
 
 /// What a body moves with.
@@ -72,59 +73,55 @@ pub struct Body {
     pub parts: Vec<(Isometry3<f64>, Shape)>,
 }
 
-/// Below this length (m) a DH link segment has no capsule (the joint frames coincide there).
-const MIN_SEGMENT: f64 = 1e-9;
-
-/// The capsules of an arm's links from its joint frames: link k (`ARM/link_{k+1}`) moves with
-/// joint k and runs from joint k's origin to the next joint's (the flange after the last), first
-/// along joint k's axis, then across: for a DH row, the `d` then the `a` of the table, so an
-/// L-shaped link is two capsules. `radii[k]` is link k's radius; a radius of 0 (or a link of no
-/// length) gives no body.
-pub fn link_capsules(
+/// The bodies of arm `arm` (named `ARM/LINK`) from its model's collision geometry (a DH table's
+/// link capsules, a URDF's `<collision>` elements), meshes found through `meshes` and read as
+/// their convex hulls.
+pub fn arm_bodies(
     model: &ArmModel,
     arm: usize,
     arm_name: &str,
-    radii: &[f64],
+    meshes: &MeshPaths,
 ) -> Result<Vec<Body>, CollisionError> {
-    let joints = model.joints();
-    if radii.len() != joints.len() {
-        return Err(CollisionError::RadiusCount {
+    let geometry = model
+        .collision_geometry()
+        .map_err(|e| CollisionError::Geometry {
             arm: arm_name.to_owned(),
-            given: radii.len(),
-            joints: joints.len(),
+            source: e.clone(),
+        })?;
+    let mut bodies = Vec::with_capacity(geometry.len());
+    for link in geometry {
+        let mut parts = Vec::with_capacity(link.parts.len());
+        for (pose, shape) in &link.parts {
+            parts.push((*pose, shape_of(shape, meshes)?));
+        }
+        bodies.push(Body {
+            name: format!("{arm_name}/{}", link.link),
+            attachment: match link.joint {
+                Some(joint) => Attachment::Link { arm, joint },
+                None => Attachment::Base { arm },
+            },
+            role: Role::Link,
+            parts,
         });
     }
-    let mut bodies = Vec::new();
-    for (k, &radius) in radii.iter().enumerate() {
-        let name = format!("{arm_name}/link_{}", k + 1);
-        if radius == 0.0 {
-            continue;
-        }
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(CollisionError::BadSize {
-                body: name,
-                what: "link radius",
-                value: radius,
-            });
-        }
-        let next = match joints.get(k + 1) {
-            Some(joint) => joint.previous_from_joint.translation.vector,
-            None => model.last_from_flange().translation.vector,
-        };
-        let corner = Vector3::new(0.0, 0.0, next.z);
-        let parts: Vec<_> = [(Vector3::zeros(), corner), (corner, next)]
-            .into_iter()
-            .filter(|(a, b)| (b - a).norm() > MIN_SEGMENT)
-            .map(|(a, b)| (Isometry3::identity(), Shape::Capsule { a, b, radius }))
-            .collect();
-        if !parts.is_empty() {
-            bodies.push(Body {
-                name,
-                attachment: Attachment::Link { arm, joint: k },
-                role: Role::Link,
-                parts,
-            });
-        }
-    }
     Ok(bodies)
+}
+
+fn shape_of(shape: &GeometryShape, meshes: &MeshPaths) -> Result<Shape, CollisionError> {
+    Ok(match shape {
+        GeometryShape::Box { size } => Shape::Box { size: *size },
+        GeometryShape::Cylinder { radius, length } => Shape::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        GeometryShape::Sphere { radius } => Shape::Sphere { radius: *radius },
+        GeometryShape::Capsule { a, b, radius } => Shape::Capsule {
+            a: *a,
+            b: *b,
+            radius: *radius,
+        },
+        GeometryShape::Mesh { filename, scale } => Shape::ConvexHull {
+            points: mesh_vertices(&meshes.resolve(filename)?, *scale)?,
+        },
+    })
 }

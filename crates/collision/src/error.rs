@@ -30,16 +30,6 @@ pub enum CollisionError {
         /// Some of the names there are.
         known: String,
     },
-    /// A radius list that does not match the arm's joints.
-    #[error("arm `{arm}`: {given} link radii for {joints} joints")]
-    RadiusCount {
-        /// The arm's name.
-        arm: String,
-        /// Radii given.
-        given: usize,
-        /// The arm's joints.
-        joints: usize,
-    },
     /// A prismatic joint without finite limits: the motion bound needs its range.
     #[error(
         "arm `{arm}`: prismatic joint {joint} has no finite limits, which the motion bound needs"
@@ -49,5 +39,40 @@ pub enum CollisionError {
         arm: String,
         /// The joint, from 1.
         joint: usize,
+    },
+    /// A mesh file that is not where the robot file says.
+    #[error(
+        "mesh `{filename}` not found (tried {tried}); give the packages' directory in `package_paths` or ROS_PACKAGE_PATH"
+    )]
+    MeshNotFound {
+        /// The file name as written.
+        filename: String,
+        /// The paths tried.
+        tried: String,
+    },
+    /// A mesh file that cannot be read.
+    #[error("mesh {path}: {message}")]
+    MeshRead {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A mesh format coop does not read.
+    #[error("mesh {path}: {format} files are not read (STL and OBJ are); convert it to STL or OBJ")]
+    MeshFormat {
+        /// The file.
+        path: String,
+        /// Its extension.
+        format: String,
+    },
+    /// The robot file's collision geometry cannot be read (the link and what is wrong).
+    #[error("arm `{arm}`: its robot file's collision geometry cannot be read")]
+    Geometry {
+        /// The arm.
+        arm: String,
+        /// What is wrong.
+        #[source]
+        source: coop_kinematics::GeometryError,
     },
 }

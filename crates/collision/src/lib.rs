@@ -2,7 +2,8 @@
 //! obstacles and the floor, checked along a whole plan, between its instants too.
 //!
 //! - [`Shape`], [`Body`]: geometry in a body's frame, attached to the world, an arm's base, one
-//!   of its joints or its tool; [`link_capsules`] for a DH table's links.
+//!   of its joints or its tool; [`arm_bodies`] from a robot file's collision geometry (a DH
+//!   table's link capsules, a URDF's `<collision>` elements, STL and OBJ meshes as convex hulls).
 //! - [`Scene`]: the bodies and the pairs that must keep a margin apart (adjacent links, the
 //!   hands on the object, the bases on the floor and the pairs a task allows may touch).
 //! - [`Checker`]: visits a plan's instants; exact distances by parry3d at the instants where
@@ -18,13 +19,15 @@ mod body;
 mod check;
 mod distance;
 mod error;
+mod mesh;
 mod report;
 mod scene;
 mod shape;
 
-pub use body::{Attachment, Body, Role, link_capsules};
+pub use body::{Attachment, Body, Role, arm_bodies};
 pub use check::Checker;
 pub use error::CollisionError;
+pub use mesh::{MAX_MESH_BYTES, MeshPaths, mesh_vertices};
 pub use report::{CollisionReport, Contact};
 pub use scene::{Scene, SceneArm};
 pub use shape::{BoundingSphere, Shape};

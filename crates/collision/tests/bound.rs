@@ -5,18 +5,21 @@
 
 #![allow(clippy::unwrap_used)]
 
-use coop_collision::{Attachment, Body, Checker, Role, Scene, SceneArm, Shape, link_capsules};
+use coop_collision::{
+    Attachment, Body, Checker, MeshPaths, Role, Scene, SceneArm, Shape, arm_bodies,
+};
 use coop_kinematics::{
     ArmModel, ArmWorkspace, DhConvention, DhJoint, DhTable, JointKind, JointLimits,
 };
 use coop_se3::{Isometry3, Vector3};
 use proptest::prelude::*;
 
-fn arm(rows: &[(f64, f64, f64)]) -> ArmModel {
+fn arm(rows: &[(f64, f64, f64)], radii: &[f64]) -> ArmModel {
     let joints = rows
         .iter()
+        .zip(radii)
         .enumerate()
-        .map(|(k, &(a, alpha, d))| DhJoint {
+        .map(|(k, (&(a, alpha, d), &radius))| DhJoint {
             name: format!("j{}", k + 1),
             kind: JointKind::Revolute,
             a,
@@ -24,6 +27,7 @@ fn arm(rows: &[(f64, f64, f64)]) -> ArmModel {
             d,
             theta: 0.0,
             limits: JointLimits::UNBOUNDED,
+            radius: Some(radius),
         })
         .collect();
     DhTable {
@@ -88,8 +92,8 @@ proptest! {
         sphere_radius in 0.02..0.1f64,
         margin in prop_oneof![Just(0.0), 0.0..0.02f64],
     ) {
-        let model = arm(&rows);
-        let links = link_capsules(&model, 0, "R", &radii).unwrap();
+        let model = arm(&rows, &radii);
+        let links = arm_bodies(&model, 0, "R", &MeshPaths::default()).unwrap();
         prop_assume!(!links.is_empty());
         let q1: Vec<f64> = q0.iter().zip(&dq).map(|(a, d)| a + d).collect();
         // A sphere near the path: off the arm's tip-most joint origin at s_near, in a random

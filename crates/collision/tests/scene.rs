@@ -3,15 +3,29 @@
 
 #![allow(clippy::unwrap_used)]
 
-use coop_collision::{Attachment, Body, Checker, Role, Scene, SceneArm, Shape, link_capsules};
+use coop_collision::{
+    Attachment, Body, Checker, MeshPaths, Role, Scene, SceneArm, Shape, arm_bodies,
+};
+use coop_kinematics::{ArmModel, ModelSource};
 use coop_se3::Isometry3;
 
 const RADII: [f64; 6] = [0.1, 0.08, 0.0, 0.06, 0.0, 0.04];
 
+/// The RX-90L with capsules of `RADII` on its links (0: none).
+fn rx90l_with_radii() -> ArmModel {
+    let ModelSource::Dh(mut table) = coop_kinematics::robots::rx90l().source().clone() else {
+        unreachable!("the RX-90L is a DH table")
+    };
+    for (joint, &r) in table.joints.iter_mut().zip(&RADII) {
+        joint.radius = (r > 0.0).then_some(r);
+    }
+    table.to_model().unwrap()
+}
+
 fn rx90l(name: &str, world_from_base: Isometry3<f64>) -> SceneArm {
     SceneArm {
         name: name.into(),
-        model: coop_kinematics::robots::rx90l(),
+        model: rx90l_with_radii(),
         world_from_base,
     }
 }
@@ -19,7 +33,7 @@ fn rx90l(name: &str, world_from_base: Isometry3<f64>) -> SceneArm {
 fn links(arms: &[SceneArm]) -> Vec<Body> {
     arms.iter()
         .enumerate()
-        .flat_map(|(i, a)| link_capsules(&a.model, i, &a.name, &RADII).unwrap())
+        .flat_map(|(i, a)| arm_bodies(&a.model, i, &a.name, &MeshPaths::default()).unwrap())
         .collect()
 }
 

@@ -160,6 +160,7 @@ impl ArmModelBuilder {
             links,
             last_from_tool,
             wrist_along_axis4,
+            geometry: Ok(Vec::new()),
         })
     }
 }

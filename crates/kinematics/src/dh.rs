@@ -48,6 +48,8 @@ pub struct DhJoint {
     pub theta: f64,
     /// Limits of the joint variable.
     pub limits: JointLimits,
+    /// Radius (m) of the collision capsules of the link this joint moves, if it has any.
+    pub radius: Option<f64>,
 }
 
 /// A DH table: the rows, base and tool.

@@ -40,7 +40,7 @@ impl DhTable {
     /// use nalgebra::{Isometry3, Vector3};
     /// let row = |a: f64| DhJoint {
     ///     name: format!("j{a}"), kind: JointKind::Revolute, a, alpha: 0.0, d: 0.0, theta: 0.0,
-    ///     limits: JointLimits::UNBOUNDED,
+    ///     limits: JointLimits::UNBOUNDED, radius: None,
     /// };
     /// let table = DhTable {
     ///     name: "planar 2R".into(), convention: DhConvention::Standard, joints: vec![row(1.0), row(2.0)],
@@ -74,9 +74,12 @@ impl DhTable {
             builder = builder.joint(&row.name, row.kind, tail * before, row.limits);
             tail = after;
         }
-        builder
+        let model = builder
             .flange(tail)
             .source(ModelSource::Dh(self.clone()))
-            .build()
+            .build()?;
+        let radii: Vec<Option<f64>> = self.joints.iter().map(|j| j.radius).collect();
+        let geometry = crate::geometry::dh_capsules(&model, &radii);
+        Ok(model.with_geometry(Ok(geometry)))
     }
 }

@@ -17,7 +17,7 @@
 //! | layer | files | what they hold |
 //! |---|---|---|
 //! | kernels | `linalg/` ([`linalg`]) | the small dense solves and factorisations, sines and cosines |
-//! | model | `joint.rs`, `dh.rs`, `link.rs`, `wrist.rs`, `model.rs`, `builder.rs` | joints, DH tables, the hot-loop link transforms, the spherical wrist's geometry, the immutable [`ArmModel`] and its [`ArmModelBuilder`] |
+//! | model | `joint.rs`, `dh.rs`, `link.rs`, `wrist.rs`, `geometry.rs`, `model.rs`, `builder.rs` | joints, DH tables, the hot-loop link transforms, the spherical wrist's geometry, the links' collision geometry (data), the immutable [`ArmModel`] and its [`ArmModelBuilder`] |
 //! | algorithms | `workspace.rs`, `fk.rs`, `jacobian.rs`, `conditioning.rs`, `step.rs`, `ik/` | [`ArmWorkspace`]; forward kinematics, Jacobians, conditioning, the eq. (20) step, inverse kinematics: one `impl ArmModel` block per concern |
 //! | loaders | `from_dh.rs`, `urdf.rs`, `load.rs`, `exact_array.rs`, `robot_file.rs`, `robots.rs` | DH tables and URDF chains to models, robot files and their fields, the sample arms |
 //!
@@ -43,6 +43,7 @@ mod exact_array;
 pub mod fields;
 mod fk;
 mod from_dh;
+mod geometry;
 pub mod ik;
 mod jacobian;
 mod joint;
@@ -62,6 +63,7 @@ pub use conditioning::Conditioning;
 pub use dh::{DhConvention, DhJoint, DhTable};
 pub use exact_array::ExactArray;
 pub use fk::JointVectorError;
+pub use geometry::{GeometryError, GeometryShape, LinkGeometry};
 pub use jacobian::Frame;
 pub use joint::{Joint, JointKind, JointLimits};
 pub use linalg::{Singular, solve6, solve6_spherical_wrist};

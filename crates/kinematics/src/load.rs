@@ -310,6 +310,7 @@ struct JointSection {
     velocity_deg: Option<f64>,
     acceleration: Option<f64>,
     acceleration_deg: Option<f64>,
+    radius: Option<f64>,
 }
 
 /// Reads a quantity given either in the base unit (`name`) or in degrees (`name_deg`), never both.
@@ -515,6 +516,19 @@ fn joint_row(i: usize, j: &JointSection, length_scale: f64) -> Result<DhJoint, R
             });
         }
     }
+    let radius = match j.radius {
+        None => None,
+        Some(r) => {
+            let r = finite(format!("{at}.radius"), r * length_scale)?;
+            if r <= 0.0 {
+                return Err(RobotFileErrorKind::Field {
+                    field: format!("{at}.radius"),
+                    message: format!("{r} m: a link's collision radius must be positive"),
+                });
+            }
+            Some(r)
+        }
+    };
     Ok(DhJoint {
         name: j.name.clone().unwrap_or_else(|| format!("joint_{}", i + 1)),
         kind,
@@ -523,6 +537,7 @@ fn joint_row(i: usize, j: &JointSection, length_scale: f64) -> Result<DhJoint, R
         d,
         theta,
         limits,
+        radius,
     })
 }
 

@@ -4,6 +4,7 @@
 use coop_se3::Isometry3;
 
 use crate::dh::DhTable;
+use crate::geometry::{GeometryError, LinkGeometry};
 use crate::joint::{Joint, JointKind};
 use crate::link::Link;
 
@@ -47,6 +48,8 @@ pub struct ArmModel {
     /// A spherical wrist: the wrist centre's distance from joint 4's frame origin along its
     /// axis (see [`ArmModel::has_spherical_wrist`]).
     pub(crate) wrist_along_axis4: Option<f64>,
+    /// The links' collision geometry from the robot file, or what in it cannot be read.
+    pub(crate) geometry: Result<Vec<LinkGeometry>, GeometryError>,
 }
 
 /// A model that cannot be built.
@@ -126,6 +129,18 @@ impl ArmModel {
     /// The tool (TCP) in the flange frame.
     pub fn flange_from_tool(&self) -> &Isometry3<f64> {
         &self.flange_from_tool
+    }
+
+    /// The links' collision geometry from the robot file (empty when it gives none), or the
+    /// first thing in it that cannot be read.
+    pub fn collision_geometry(&self) -> Result<&[LinkGeometry], &GeometryError> {
+        self.geometry.as_deref()
+    }
+
+    /// The same arm with this collision geometry.
+    pub fn with_geometry(mut self, geometry: Result<Vec<LinkGeometry>, GeometryError>) -> ArmModel {
+        self.geometry = geometry;
+        self
     }
 
     /// The same arm with another tool (TCP) on its flange.
