@@ -50,7 +50,8 @@ impl Task {
     }
 
     /// As [`Task::plan`], and `visitor` sees every instant (a CSV writer, a recorder for
-    /// figures); it stays with the caller, whether the plan succeeds or not.
+    /// figures) and may stop the plan ([`StepVisitor::should_stop`]); it stays with the caller,
+    /// whether the plan succeeds or not.
     ///
     /// # Errors
     ///
@@ -119,5 +120,11 @@ struct Lend<'a, V>(&'a mut V);
 impl<V: StepVisitor> StepVisitor for Lend<'_, V> {
     fn visit(&mut self, step: &StepView<'_>) {
         self.0.visit(step);
+    }
+
+    // Forwarded, or the caller's visitor could never stop the plan.
+    #[inline]
+    fn should_stop(&self) -> bool {
+        self.0.should_stop()
     }
 }

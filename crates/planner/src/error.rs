@@ -203,6 +203,13 @@ pub enum PlanError {
         #[source]
         source: StepError,
     },
+    /// The visitor asked the plan to stop ([`crate::StepVisitor::should_stop`]) after it had
+    /// seen instant `step`: the plan was cancelled, not wrong.
+    #[error("the plan was stopped after instant {step}: its visitor asked to stop (should_stop)")]
+    Interrupted {
+        /// The last instant the visitor saw.
+        step: usize,
+    },
 }
 
 /// Why Step 0 found no initial configuration for an arm (the cause of

@@ -92,4 +92,4 @@ pub use problem::{Motion, Problem};
 pub use search::smallest_steps_for_eps_p;
 pub use summary::{DegradedStep, RunSummary};
 pub use timing::{JointUse, LimitCheck, LimitKind, TRAPEZOIDAL_BLEND, TimeScaling, Violation};
-pub use visit::{Plan, PlanCollector, PlanStep, StepView, StepVisitor};
+pub use visit::{Plan, PlanCollector, PlanStep, StepView, StepVisitor, StopFlag};

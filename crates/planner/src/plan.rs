@@ -16,7 +16,8 @@ use crate::visit::StepVisitor;
 /// when [`crate::Damping`] slows the motion near a singularity: `RunSummary::steps_taken`).
 ///
 /// Every arm needs 6 to [`MAX_JOINTS`] joints. Errors are typed and name the arm, the step and
-/// the figure; no NaN reaches the visitor.
+/// the figure; no NaN reaches the visitor. A visitor whose [`StepVisitor::should_stop`] turns
+/// `true` stops the plan after the instant it has just seen ([`PlanError::Interrupted`]).
 pub fn plan<V: StepVisitor>(
     problem: &Problem<'_>,
     run: Run,
@@ -30,7 +31,7 @@ pub fn plan<V: StepVisitor>(
     // Step 0: every arm's initial configuration by IK at its grasp.
     let q = initial_configurations(problem.system, &desired, problem.initial, config)?;
     let mut arms = SystemStepper::start(problem.system, run, config, q, desired)?;
-    visitor.visit(&arms.view());
+    hand_over(&arms, visitor)?;
     while instants.unfinished() {
         // Each arm's conditioning where the step starts: it stops the plan, or slows the step.
         let weakest = arms.conditioning()?;
@@ -38,9 +39,20 @@ pub fn plan<V: StepVisitor>(
         let segment = instants.next(weakest);
         // Steps 3-5 for every arm: differentials (eq. 18), joint increments (eq. 20), update.
         arms.step(&segment)?;
-        visitor.visit(&arms.view());
+        hand_over(&arms, visitor)?;
     }
     arms.finish()
+}
+
+/// Hands the instant reached to `visitor`, then stops the plan if the visitor asks to.
+#[inline]
+fn hand_over<V: StepVisitor>(arms: &SystemStepper<'_>, visitor: &mut V) -> Result<(), PlanError> {
+    let view = arms.view();
+    visitor.visit(&view);
+    if visitor.should_stop() {
+        return Err(PlanError::Interrupted { step: view.step });
+    }
+    Ok(())
 }
 
 /// Every arm has 6 to [`MAX_JOINTS`] joints.

@@ -1,5 +1,8 @@
 //! How a plan hands out its instants: the [`StepView`] of each, the [`StepVisitor`] that
-//! receives them, and [`PlanCollector`], the visitor that keeps them all in a [`Plan`].
+//! receives them (and may stop the plan), [`PlanCollector`], the visitor that keeps them all in
+//! a [`Plan`], and [`StopFlag`], the visitor that stops a plan from another thread.
+
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use coop_metrics::StepMetrics;
 use coop_se3::Isometry3;
@@ -41,6 +44,15 @@ pub struct StepView<'a> {
 pub trait StepVisitor {
     /// Called once per instant, in order, from step 0 to step N.
     fn visit(&mut self, step: &StepView<'_>);
+
+    /// Asked once per instant, right after [`StepVisitor::visit`]: `true` stops the plan there
+    /// with [`crate::PlanError::Interrupted`], so that a long plan can be cancelled (Ctrl-C in a
+    /// command or a notebook) without waiting for its end. The default never stops, and costs
+    /// nothing; an answer should cost no more than an atomic load, as [`StopFlag`]'s.
+    #[inline]
+    fn should_stop(&self) -> bool {
+        false
+    }
 }
 
 /// `()` discards every instant: for runs where only the [`crate::RunSummary`] matters.
@@ -48,11 +60,34 @@ impl StepVisitor for () {
     fn visit(&mut self, _: &StepView<'_>) {}
 }
 
-/// Two visitors at once, `a` first: e.g. an output writer and a [`crate::LimitCheck`].
+/// Two visitors at once, `a` first: e.g. an output writer and a [`crate::LimitCheck`]. The plan
+/// stops when either asks.
 impl<A: StepVisitor, B: StepVisitor> StepVisitor for (A, B) {
     fn visit(&mut self, step: &StepView<'_>) {
         self.0.visit(step);
         self.1.visit(step);
+    }
+
+    #[inline]
+    fn should_stop(&self) -> bool {
+        self.0.should_stop() || self.1.should_stop()
+    }
+}
+
+/// A visitor that sees nothing and stops the plan once its flag is `true`: the flag is set by
+/// a signal handler, another thread or a binding's interrupt. Pair it with the visitor that
+/// does the work, `(writer, StopFlag(&flag))`.
+#[derive(Clone, Copy, Debug)]
+pub struct StopFlag<'a>(pub &'a AtomicBool);
+
+impl StepVisitor for StopFlag<'_> {
+    fn visit(&mut self, _: &StepView<'_>) {}
+
+    #[inline]
+    fn should_stop(&self) -> bool {
+        // Relaxed: the flag guards no other data, and the plan only has to see it soon (one
+        // uncontended load per instant).
+        self.0.load(Ordering::Relaxed)
     }
 }
 
