@@ -50,20 +50,21 @@ pub enum FileError {
 pub fn write_atomically(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), FileError> {
     let mut file = AtomicFile::create(dir, name)?;
     if let Err(source) = file.writer().write_all(bytes) {
-        let path = file.temporary.clone();
-        file.discard();
+        let path = file.temporary().to_owned();
         return Err(FileError::Write { path, source });
     }
     file.commit()
 }
 
 /// A file written under the temporary name `.<name>.<pid>.<serial>.tmp` in its directory and
-/// renamed to `name` by [`AtomicFile::commit`].
+/// renamed to `name` by [`AtomicFile::commit`]. Dropped without a commit (an error returned
+/// early, a plan interrupted, a panic), it removes its temporary file.
 #[derive(Debug)]
 pub struct AtomicFile {
     path: PathBuf,
-    temporary: PathBuf,
+    // Before `temporary`: fields drop in order, and the file is closed before it is removed.
     writer: BufWriter<File>,
+    temporary: Temporary,
 }
 
 impl AtomicFile {
@@ -85,8 +86,8 @@ impl AtomicFile {
         })?;
         Ok(Self {
             path,
-            temporary,
             writer: BufWriter::new(file),
+            temporary: Temporary(Some(temporary)),
         })
     }
 
@@ -97,10 +98,11 @@ impl AtomicFile {
 
     /// The temporary file's path.
     pub fn temporary(&self) -> &Path {
-        &self.temporary
+        self.temporary.0.as_deref().unwrap_or(Path::new(""))
     }
 
-    /// Flushes the file and renames it to its final name.
+    /// Flushes the file and renames it to its final name. On an error the temporary file is
+    /// removed.
     ///
     /// # Errors
     ///
@@ -108,25 +110,43 @@ impl AtomicFile {
     pub fn commit(self) -> Result<(), FileError> {
         let Self {
             path,
-            temporary,
             writer,
+            mut temporary,
         } = self;
+        let from = temporary.0.clone().unwrap_or_default();
         let file = writer.into_inner().map_err(|e| FileError::Write {
-            path: temporary.clone(),
+            path: from.clone(),
             source: e.into_error(),
         })?;
+        // Closed before the rename: some systems refuse to rename an open file.
         drop(file);
-        std::fs::rename(&temporary, &path).map_err(|source| FileError::Rename {
-            from: temporary,
+        std::fs::rename(&from, &path).map_err(|source| FileError::Rename {
+            from: from.clone(),
             to: path,
             source,
-        })
+        })?;
+        // Renamed: there is no temporary file left to remove.
+        temporary.0 = None;
+        Ok(())
     }
 
-    /// Removes the temporary file (best effort: a leftover temporary file is harmless).
+    /// Removes the temporary file (as dropping it does; this says so where it is meant).
     pub fn discard(self) {
-        drop(self.writer);
-        let _ = std::fs::remove_file(&self.temporary);
+        drop(self);
+    }
+}
+
+/// The path of a temporary file that is removed on drop unless taken (renamed into place).
+#[derive(Debug)]
+struct Temporary(Option<PathBuf>);
+
+impl Drop for Temporary {
+    fn drop(&mut self) {
+        if let Some(path) = self.0.take() {
+            // Best effort: a leftover temporary file is harmless, and the next run into the
+            // directory removes it (`remove_stale_temporaries`).
+            let _ = std::fs::remove_file(path);
+        }
     }
 }
 
@@ -162,5 +182,67 @@ pub fn remove_stale_temporaries(dir: &Path) {
             // Best effort: a file that cannot be removed only stays where it was.
             let _ = std::fs::remove_file(entry.path());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests fail loudly on purpose
+
+    use std::io::Write as _;
+    use std::path::{Path, PathBuf};
+
+    use super::AtomicFile;
+
+    /// A fresh, empty directory under the system's temporary directory.
+    fn fresh(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("coop-files-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn a_file_dropped_or_discarded_before_its_commit_leaves_nothing() {
+        let dir = fresh("dropped");
+        let mut dropped = AtomicFile::create(&dir, "a.csv").unwrap();
+        writeln!(dropped.writer(), "half a file").unwrap();
+        let mut discarded = AtomicFile::create(&dir, "b.csv").unwrap();
+        writeln!(discarded.writer(), "half a file").unwrap();
+        assert_eq!(names(&dir).len(), 2, "{:?}", names(&dir));
+        drop(dropped);
+        discarded.discard();
+        assert_eq!(names(&dir), Vec::<String>::new());
+        let mut committed = AtomicFile::create(&dir, "c.csv").unwrap();
+        writeln!(committed.writer(), "whole").unwrap();
+        committed.commit().unwrap();
+        assert_eq!(names(&dir), ["c.csv"]);
+        assert_eq!(
+            std::fs::read_to_string(dir.join("c.csv")).unwrap(),
+            "whole\n"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_rename_removes_the_temporary_file() {
+        let dir = fresh("rename");
+        // A directory under the final name: the rename fails.
+        std::fs::create_dir(dir.join("d.csv")).unwrap();
+        std::fs::write(dir.join("d.csv").join("inside"), "x").unwrap();
+        let mut file = AtomicFile::create(&dir, "d.csv").unwrap();
+        writeln!(file.writer(), "whole").unwrap();
+        assert!(file.commit().is_err());
+        assert_eq!(names(&dir), ["d.csv"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
