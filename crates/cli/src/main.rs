@@ -11,7 +11,9 @@ use coop::kinematics::{ArmModel, ChainSelection, RobotFileErrorKind, load_robot}
 mod argv;
 mod check_cmd;
 mod ik_cmd;
+mod interrupt;
 mod layout_cmd;
+mod out_dir;
 mod output;
 mod plan_cmd;
 mod plan_files;
@@ -242,6 +244,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse_from(argv::negative_numbers_as_values(std::env::args_os()));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // Not an error: the user asked to stop, and the line says what was left.
+        Err(error) if error.is::<interrupt::Interrupted>() => {
+            eprintln!("{error}");
+            ExitCode::from(interrupt::STATUS)
+        }
         Err(error) => {
             eprintln!("error: {error:#}");
             ExitCode::FAILURE

@@ -10,11 +10,12 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use coop::batch;
-use coop::files::remove_stale_temporaries;
 use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
 use coop::task::Task;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use crate::interrupt;
+use crate::out_dir::{self, stop_if_interrupted};
 use crate::plan_files::{CsvWriter, write_task_json};
 use crate::plan_table::{run_error, runs_table, title};
 use crate::run_json::{DegradedJson, RunJson, RunsJson};
@@ -48,8 +49,9 @@ pub struct PlanArgs {
     /// the one with the smallest open-loop drift and says by how much they differ.
     #[arg(long, value_name = "NAME|INDEX")]
     master: Option<String>,
-    /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and task.json here
-    /// (created if missing).
+    /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and, once every run is
+    /// complete, task.json here (created if missing). Ctrl-C or SIGTERM removes the unfinished
+    /// files and exits with status 130.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON: {"runs": [{"steps", "mode", "eps_p_max_m", ...}]}.
@@ -64,8 +66,9 @@ pub struct PlanArgs {
     /// No progress bar (there is one on a terminal for batches of a million instants or more).
     #[arg(long)]
     quiet: bool,
-    /// With --out or --report: replace files that are already there (without it, coop refuses
-    /// to overwrite them).
+    /// With --out: remove coop's earlier results there (every trajectory-*, errors-* and
+    /// task.json of coop, other N and modes too) before planning; with --report: replace the
+    /// figures already there. Without it, coop refuses to overwrite them.
     #[arg(long)]
     force: bool,
     /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
@@ -83,14 +86,18 @@ pub struct PlanArgs {
 /// Runs `coop plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     check_options(args)?;
+    if args.out.is_some() {
+        // Before anything runs: from here a signal is handled, not the system's default.
+        interrupt::install()?;
+    }
     let task = planned_task(args)?;
     let steps = requested_steps(args, &task)?;
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
     let list = run_list(&task, &steps, &modes, args.target_eps_p)?;
     if let Some(dir) = &args.out {
-        prepare_out(dir, args, &task, &list, &steps, &modes)?;
+        out_dir::prepare(dir, args.force)?;
     }
-    let runs = run_all(args, &task, &list)?;
+    let runs = run_and_write(args, &task, &list, &steps, &modes)?;
     if let Some(dir) = &args.report {
         write_report(dir, args, &task, &list, &modes)?;
     }
@@ -184,60 +191,36 @@ fn target_list(task: &Task, modes: &[Mode], target: f64) -> anyhow::Result<Vec<(
     Ok(list)
 }
 
-/// Readies the --out directory: refuses result files already there (without --force), creates
-/// the directory, removes stale temporaries and writes task.json.
-fn prepare_out(
-    dir: &Path,
+/// Runs the batch and, with --out, writes task.json once every run is complete, so that it
+/// only ever describes the files beside it. A signal meanwhile stops the runs at their next
+/// instant; their unfinished files are removed ([`stop_if_interrupted`] says what is left).
+fn run_and_write(
     args: &PlanArgs,
     task: &Task,
     list: &[(usize, Mode)],
     steps: &[usize],
     modes: &[Mode],
-) -> anyhow::Result<()> {
-    // Refuse before anything runs, so an earlier run's results are never half replaced.
-    if !args.force {
-        refuse_existing(dir, list)?;
+) -> anyhow::Result<Vec<RunJson>> {
+    let out = args.out.as_deref();
+    let _deferred = out.map(|_| interrupt::defer());
+    let runs = run_all(args, task, list);
+    // Before the runs' own errors: an interrupted run fails with PlanError::Interrupted.
+    stop_if_interrupted(out)?;
+    let runs = runs?;
+    if let Some(dir) = out {
+        // The N of the runs: with --target-eps-p, the ones found.
+        let mut used: Vec<usize> = match args.target_eps_p {
+            Some(_) => list.iter().map(|&(n, _)| n).collect(),
+            None => steps.to_vec(),
+        };
+        if args.target_eps_p.is_some() {
+            used.sort_unstable();
+            used.dedup();
+        }
+        write_task_json(dir, task, &used, modes)?;
+        stop_if_interrupted(out)?;
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
-    remove_stale_temporaries(dir);
-    // The N of the runs: with --target-eps-p, the ones found.
-    let mut used: Vec<usize> = match args.target_eps_p {
-        Some(_) => list.iter().map(|&(n, _)| n).collect(),
-        None => steps.to_vec(),
-    };
-    if args.target_eps_p.is_some() {
-        used.sort_unstable();
-        used.dedup();
-    }
-    write_task_json(dir, task, &used, modes)
-}
-
-/// Fails when task.json or a run's trajectory or errors file is already in `dir`.
-fn refuse_existing(dir: &Path, list: &[(usize, Mode)]) -> anyhow::Result<()> {
-    let mut names = vec!["task.json".to_owned()];
-    for (n, mode) in list {
-        names.push(format!("trajectory-{mode}-N{n}.csv"));
-        names.push(format!("errors-{mode}-N{n}.csv"));
-    }
-    let existing: Vec<&str> = names
-        .iter()
-        .filter(|name| dir.join(name).exists())
-        .map(String::as_str)
-        .collect();
-    if !existing.is_empty() {
-        bail!(
-            "--out {}: {} already there ({}); pass --force to replace the results",
-            dir.display(),
-            if existing.len() == 1 {
-                "a result file is"
-            } else {
-                "result files are"
-            },
-            existing.join(", ")
-        );
-    }
-    Ok(())
+    Ok(runs)
 }
 
 /// Runs the batch on the pool of --threads, with a progress bar.
@@ -247,9 +230,10 @@ fn run_all(args: &PlanArgs, task: &Task, list: &[(usize, Mode)]) -> anyhow::Resu
     let batch = || run_batch(task, list, args.out.as_deref(), args.fastest, &bar);
     let runs = batch::thread_pool(crate::threads::capped(args.threads), !args.no_pin)
         .context("cannot start the thread pool")?
-        .install(batch)?;
+        .install(batch);
+    // Cleared on an error too, so that the message does not follow a stale bar.
     bar.finish_and_clear();
-    Ok(runs)
+    runs
 }
 
 /// Writes the figures and report.html of --report.
@@ -416,14 +400,19 @@ fn run_one(
     fastest: bool,
     bar: &ProgressBar,
 ) -> anyhow::Result<RunJson> {
-    let mut progress = Progress { bar, pending: 0 };
+    // A batch interrupted before this run started: it writes nothing.
+    if interrupt::requested() {
+        bail!("interrupted before {mode}, N = {n} started");
+    }
+    // Every plan stops at its next instant once a signal asked (`interrupt`).
+    let mut progress = (Progress { bar, pending: 0 }, interrupt::stop_flag());
     let mut config = task.config;
     let start = Instant::now();
     if fastest {
         // The joint path does not depend on t_f: one plan at the task's t_f gives the speeds
         // and accelerations, which scale as 1/t_f and 1/t_f^2 (coop_planner::LimitCheck).
         let run = task
-            .plan(n, mode)
+            .plan_visited(n, mode, &mut interrupt::stop_flag())
             .map_err(|e| run_error(task, mode, n, &e))?;
         config.duration = run
             .limits
@@ -440,6 +429,7 @@ fn run_one(
         Some(dir) => {
             let mut visitor = (CsvWriter::create(dir, task, n, mode)?, progress);
             let result = task.plan_with(Run { steps: n, mode }, &config, &mut visitor);
+            // A failed or interrupted run leaves no file, not even a temporary one.
             if result.is_ok() {
                 visitor.0.commit()?;
             } else {

@@ -12,6 +12,41 @@ use serde::Serialize;
 
 use crate::output::matrix_rows;
 
+/// The trajectory file of a run.
+pub fn trajectory_name(mode: Mode, n: usize) -> String {
+    format!("trajectory-{mode}-N{n}.csv")
+}
+
+/// The error series file of a run.
+pub fn errors_name(mode: Mode, n: usize) -> String {
+    format!("errors-{mode}-N{n}.csv")
+}
+
+/// The resolved task, written once every run is complete.
+pub const TASK_JSON: &str = "task.json";
+
+/// `name` is one that `coop plan --out` writes: task.json, or a trajectory or errors file of a
+/// mode and an N, spelt exactly as coop spells it (a user's `trajectory-notes.csv` is not).
+pub fn is_result_file(name: &str) -> bool {
+    if name == TASK_JSON {
+        return true;
+    }
+    let Some((kind, run)) = name.split_once('-') else {
+        return false;
+    };
+    let Some((mode, n)) = run.strip_suffix(".csv").and_then(|r| r.rsplit_once("-N")) else {
+        return false;
+    };
+    let (Ok(mode), Ok(n)) = (mode.parse::<Mode>(), n.parse::<usize>()) else {
+        return false;
+    };
+    match kind {
+        "trajectory" => trajectory_name(mode, n) == name,
+        "errors" => errors_name(mode, n) == name,
+        _ => false,
+    }
+}
+
 /// Streams every instant of a run to `trajectory-<mode>-N<steps>.csv` and
 /// `errors-<mode>-N<steps>.csv`; keeps nothing of the plan in memory.
 pub struct CsvWriter {
@@ -27,8 +62,8 @@ impl CsvWriter {
     /// Creates both files and writes their headers.
     pub fn create(dir: &Path, task: &Task, n: usize, mode: Mode) -> anyhow::Result<Self> {
         let names: Vec<String> = task.arms.iter().map(|a| a.name.clone()).collect();
-        let mut trajectory = AtomicFile::create(dir, &format!("trajectory-{mode}-N{n}.csv"))?;
-        let mut errors = AtomicFile::create(dir, &format!("errors-{mode}-N{n}.csv"))?;
+        let mut trajectory = AtomicFile::create(dir, &trajectory_name(mode, n))?;
+        let mut errors = AtomicFile::create(dir, &errors_name(mode, n))?;
         // One row per arm and instant: as many q columns as the arm with the most joints has,
         // the cells past an arm's own joints left empty.
         let dof = task
@@ -155,7 +190,8 @@ struct ObjectJson {
     size: Option<[f64; 3]>,
 }
 
-/// Writes the resolved task, with the N and modes of the runs, to `dir/task.json`.
+/// Writes the resolved task, with the N and modes of the runs, to `dir/task.json` (once they are
+/// all complete: it describes the files beside it).
 pub fn write_task_json(
     dir: &Path,
     task: &Task,
@@ -206,8 +242,37 @@ pub fn write_task_json(
         steps: steps.to_vec(),
         modes: modes.iter().map(|m| m.to_string()).collect(),
     };
-    let mut file = AtomicFile::create(dir, "task.json")?;
+    let mut file = AtomicFile::create(dir, TASK_JSON)?;
     serde_json::to_writer_pretty(file.writer(), &json)?;
     writeln!(file.writer())?;
     Ok(file.commit()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_result_file;
+
+    #[test]
+    fn only_the_names_coop_writes_are_result_files() {
+        for name in [
+            "task.json",
+            "trajectory-open-loop-N10.csv",
+            "errors-open-loop-rk4-N1000000.csv",
+            "trajectory-newton-N1.csv",
+        ] {
+            assert!(is_result_file(name), "{name}");
+        }
+        for name in [
+            "task.json.old",
+            "trajectory-notes.csv",
+            "trajectory-open-loop-N10.csv.bak",
+            "errors-sideways-N10.csv",
+            "trajectory-newton-N010.csv",
+            "trajectory-newton-N.csv",
+            "figures-newton-N10.csv",
+            ".trajectory-newton-N10.csv.123.0.tmp",
+        ] {
+            assert!(!is_result_file(name), "{name}");
+        }
+    }
 }

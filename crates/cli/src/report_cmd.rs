@@ -48,7 +48,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     print(&text)
 }
 
-/// [`write_report`], with the flag that overrides a refusal named.
+/// [`write_report`], with the flag that overrides a refusal named, after removing the
+/// temporary files that a report killed mid-write left in `dir`.
 pub fn report(
     task: &coop::Task,
     steps: &[usize],
@@ -57,6 +58,7 @@ pub fn report(
     png: bool,
     force: bool,
 ) -> anyhow::Result<String> {
+    coop::files::remove_stale_temporaries(dir);
     write_report(task, steps, modes, dir, png, force).map_err(|e| match e {
         ReportError::Exists { .. } => anyhow::anyhow!("{e}; pass --force to replace them"),
         other => other.into(),

@@ -501,9 +501,11 @@ fn a_run_killed_mid_write_leaves_the_old_results_whole() {
     // The killed run's results never appear under their final names, half written.
     assert!(!dir.join("trajectory-open-loop-N2000000.csv").exists());
     assert!(!dir.join("errors-open-loop-N2000000.csv").exists());
-    // The N = 10 file is either the old one or a complete new one (the same bytes: plans are
-    // deterministic).
-    assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), old);
+    // --force removed the earlier N = 10 file before planning: it is absent (the killed run
+    // had not written it yet) or the complete new one (the same bytes: plans are deterministic).
+    if trajectory.exists() {
+        assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), old);
+    }
     // The killed run's temporary file is left behind; the next run into the directory removes
     // it (its process is gone) and leaves no temporary file of its own.
     let temporaries = || {
