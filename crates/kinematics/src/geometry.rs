@@ -107,3 +107,74 @@ pub(crate) fn dh_capsules(model: &ArmModel, radii: &[Option<f64>]) -> Vec<LinkGe
     }
     links
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests fail loudly on purpose
+
+    use super::*;
+    use crate::robot_file::arm_from_dh_toml_str;
+    use crate::workspace::ArmWorkspace;
+
+    const PUMA_LIKE: &str = r#"
+        [robot]
+        name = "two links"
+        convention = "standard"
+        [[joints]]
+        type = "revolute"
+        a = 0.0
+        alpha_deg = -90.0
+        d = 0.6
+        radius = 0.1
+        [[joints]]
+        type = "revolute"
+        a = 0.43
+        alpha = 0.0
+        d = 0.15
+        radius = 0.05
+    "#;
+
+    #[test]
+    fn dh_capsules_run_from_joint_to_joint_along_d_then_a() {
+        let model = arm_from_dh_toml_str(PUMA_LIKE).unwrap();
+        let geometry = model.collision_geometry().unwrap();
+        assert_eq!(geometry.len(), 2);
+        // Link 1 is d only; link 2 is d then a: two capsules.
+        assert_eq!(geometry[0].parts.len(), 1);
+        assert_eq!(geometry[1].parts.len(), 2);
+        let q = [0.4, -1.1];
+        let mut ws = ArmWorkspace::new(&model);
+        let flange = model.forward_kinematics(&mut ws, &q).unwrap();
+        let ends = |k: usize| -> Vec<nalgebra::Point3<f64>> {
+            geometry[k]
+                .parts
+                .iter()
+                .flat_map(|(pose, shape)| match shape {
+                    GeometryShape::Capsule { a, b, .. } => {
+                        [a, b].map(|p| ws.base_from_joint(k) * pose * nalgebra::Point3::from(*p))
+                    }
+                    other => panic!("{other:?}"),
+                })
+                .collect()
+        };
+        // Each link starts at its joint's origin and ends at the next joint's (the flange).
+        let origins: Vec<_> = ws.joint_origins().collect();
+        let link1 = ends(0);
+        assert!((link1[0].coords - origins[0]).norm() < 1e-12);
+        assert!((link1[1].coords - origins[1]).norm() < 1e-12);
+        let link2 = ends(1);
+        assert!((link2[0].coords - origins[1]).norm() < 1e-12);
+        assert!(
+            (link2[1] - link2[2]).norm() < 1e-12,
+            "the two capsules meet at the corner"
+        );
+        assert!((link2[3].coords - flange.translation.vector).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_radius_must_be_a_positive_length() {
+        let text = PUMA_LIKE.replace("radius = 0.05", "radius = -0.05");
+        let error = arm_from_dh_toml_str(&text).unwrap_err();
+        assert!(error.to_string().contains("joints[1].radius"), "{error}");
+    }
+}

@@ -19,7 +19,7 @@
 //! | kernels | `linalg/` ([`linalg`]) | the small dense solves and factorisations, sines and cosines |
 //! | model | `joint.rs`, `dh.rs`, `link.rs`, `wrist.rs`, `geometry.rs`, `model.rs`, `builder.rs` | joints, DH tables, the hot-loop link transforms, the spherical wrist's geometry, the links' collision geometry (data), the immutable [`ArmModel`] and its [`ArmModelBuilder`] |
 //! | algorithms | `workspace.rs`, `fk.rs`, `jacobian.rs`, `conditioning.rs`, `step.rs`, `ik/` | [`ArmWorkspace`]; forward kinematics, Jacobians, conditioning, the eq. (20) step, inverse kinematics: one `impl ArmModel` block per concern |
-//! | loaders | `from_dh.rs`, `urdf.rs`, `load.rs`, `exact_array.rs`, `robot_file.rs`, `robots.rs` | DH tables and URDF chains to models, robot files and their fields, the sample arms |
+//! | loaders | `from_dh.rs`, `urdf.rs`, `urdf_collision.rs`, `load.rs`, `exact_array.rs`, `robot_file.rs`, `robots.rs` | DH tables and URDF chains to models, robot files and their fields, the sample arms |
 //!
 //! ```
 //! use approx::assert_relative_eq;
@@ -55,6 +55,7 @@ mod robot_file;
 pub mod robots;
 mod step;
 mod urdf;
+mod urdf_collision;
 mod workspace;
 mod wrist;
 

@@ -6,12 +6,14 @@ use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use crate::builder::ArmModelBuilder;
+use crate::geometry::{GeometryError, LinkGeometry};
 use crate::joint::{JointKind, JointLimits};
 use crate::load::{
     ChainSelection, MAX_CHAIN_JOINTS, MAX_ROBOT_FILE_BYTES, MAX_URDF_ELEMENTS, RobotFileErrorKind,
     clip_long_lines, finite_vector, too_large_file,
 };
 use crate::model::{ArmModel, ModelSource};
+use crate::urdf_collision::LinkShapes;
 
 /// The rotation taking `+z` to the unit vector `axis`: joint frames are turned so that every joint
 /// moves about or along its own z (see [`crate::Joint`]).
@@ -40,7 +42,7 @@ pub(crate) fn arm_from_urdf(
     chain: &ChainSelection,
 ) -> Result<ArmModel, RobotFileErrorKind> {
     check_text(text)?;
-    let text = only_what_the_chain_reads(text)?;
+    let (text, collisions) = only_what_the_chain_reads(text)?;
     let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
     if robot.links.is_empty() {
@@ -62,7 +64,32 @@ pub(crate) fn arm_from_urdf(
         base_link: base.to_owned(),
         tip_link: tip,
     });
-    chain_model(builder, &path)
+    let (model, placements) = chain_model(builder, base, &path)?;
+    Ok(model.with_geometry(chain_geometry(&placements, collisions)))
+}
+
+/// The collision geometry of the chain's links (links off the chain, such as fingers, are left
+/// out), each shape moved from its link's frame into the frame the link moves with.
+fn chain_geometry(
+    placements: &[Placement],
+    mut collisions: HashMap<String, Result<LinkShapes, GeometryError>>,
+) -> Result<Vec<LinkGeometry>, GeometryError> {
+    let mut links = Vec::new();
+    for (link, joint, frame_from_link) in placements {
+        let Some(shapes) = collisions.remove(link) else {
+            continue;
+        };
+        let parts = shapes?
+            .into_iter()
+            .map(|(pose, shape)| (frame_from_link * pose, shape))
+            .collect();
+        links.push(LinkGeometry {
+            link: link.clone(),
+            joint: *joint,
+            parts,
+        });
+    }
+    Ok(links)
 }
 
 /// The limits a URDF text must stay within before it is parsed.
@@ -99,14 +126,20 @@ fn check_text(text: &str) -> Result<(), RobotFileErrorKind> {
 
 /// The URDF `text` with only the elements the chain is built from: `<link>` (its name; its
 /// `<visual>`, `<collision>` and `<inertial>` dropped) and `<joint>`, the robot's top-level
-/// `<material>`, `<gazebo>`, `<transmission>` and the like dropped. The planner uses no visual,
-/// material, collision or inertial data, so a mistake there (an empty `<texture/>`, a mesh
-/// without a file name) must not stop a load, as urdf-rs would ("missing field `filename`").
-/// The text is parsed by the same XML parser urdf-rs uses, after [`check_text`].
-fn only_what_the_chain_reads(text: &str) -> Result<String, RobotFileErrorKind> {
+/// `<material>`, `<gazebo>`, `<transmission>` and the like dropped; and the links' collision
+/// shapes, read apart ([`urdf_collision`](crate::urdf_collision)). The chain uses no visual,
+/// material or inertial data, so a mistake there (an empty `<texture/>`, a mesh without a file
+/// name) must not stop a load, as urdf-rs would ("missing field `filename`"); one in the
+/// collision data is kept for the collision check to report. The text is parsed by the same
+/// XML parser urdf-rs uses, after [`check_text`].
+#[allow(clippy::type_complexity)]
+fn only_what_the_chain_reads(
+    text: &str,
+) -> Result<(String, HashMap<String, Result<LinkShapes, GeometryError>>), RobotFileErrorKind> {
     let mut robot: xml::Element = text
         .parse()
         .map_err(|e| RobotFileErrorKind::Syntax(clip_long_lines(&format!("URDF: {e}"), 160)))?;
+    let collisions = crate::urdf_collision::collisions(&robot);
     robot.children.retain_mut(|child| match child {
         xml::Xml::ElementNode(element) if element.name == "link" => {
             element.children.clear();
@@ -115,7 +148,7 @@ fn only_what_the_chain_reads(text: &str) -> Result<String, RobotFileErrorKind> {
         xml::Xml::ElementNode(element) => element.name == "joint",
         _ => false,
     });
-    Ok(robot.to_string())
+    Ok((robot.to_string(), collisions))
 }
 
 /// What shows that `text` is a xacro template rather than URDF, outside XML comments: one of
@@ -313,19 +346,28 @@ impl<'r> Tree<'r> {
     }
 }
 
+/// A link of the chain: its name, the moving joint it moves with (`None`: the base), and its
+/// frame in that joint's frame (the base's).
+type Placement = (String, Option<usize>, Isometry3<f64>);
+
 /// The model of the joints `path`, base to tip: fixed joints folded into the next moving
-/// joint's placement, each moving joint's frame turned so that it moves about its own z.
+/// joint's placement, each moving joint's frame turned so that it moves about its own z; and
+/// where each link of the chain sits ([`Placement`]).
 fn chain_model(
     mut builder: ArmModelBuilder,
+    base: &str,
     path: &[&urdf_rs::Joint],
-) -> Result<ArmModel, RobotFileErrorKind> {
+) -> Result<(ArmModel, Vec<Placement>), RobotFileErrorKind> {
     // Transform from the last moving joint's (z-aligned) frame to the current link frame.
     let mut pending = Isometry3::identity();
+    let mut placements = vec![(base.to_owned(), None, Isometry3::identity())];
+    let mut moving: Option<usize> = None;
     for joint in path {
         let parent_from_origin = origin(joint)?;
         let kind = match joint.joint_type {
             JointType::Fixed => {
                 pending *= parent_from_origin;
+                placements.push((joint.child.link.clone(), moving, pending));
                 continue;
             }
             JointType::Revolute | JointType::Continuous => JointKind::Revolute,
@@ -359,8 +401,10 @@ fn chain_model(
         builder = builder.joint(&joint.name, kind, previous_from_joint, limits);
         // The child link frame is the joint frame turned back from z to the URDF axis.
         pending = Isometry3::from_parts(Translation3::identity(), align.inverse());
+        moving = Some(moving.map_or(0, |k| k + 1));
+        placements.push((joint.child.link.clone(), moving, pending));
     }
-    Ok(builder.flange(pending).build()?)
+    Ok((builder.flange(pending).build()?, placements))
 }
 
 /// A moving joint's limits (a continuous joint has no position limits).
@@ -419,6 +463,57 @@ mod tests {
             </robot>"#;
         let model = arm_from_urdf(text, &ChainSelection::default()).unwrap();
         assert_eq!(model.dof(), 1);
+        // The collision check, which needs it, is told what is wrong and where.
+        let error = model.collision_geometry().unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "link `base`: <collision> 1: <box> size = [NaN, NaN, NaN]: give three positive lengths"
+        );
+    }
+
+    #[test]
+    fn collision_shapes_sit_where_their_links_are_whatever_the_joint_axes() {
+        use crate::geometry::GeometryShape;
+        use crate::workspace::ArmWorkspace;
+        use coop_se3::{Isometry3, Translation3, UnitQuaternion, Vector3};
+        // Joint j1 turns about x (its frame is turned to put x on z); the link `arm` carries a
+        // box 0.3 m along its own y, and `hand`, fixed 0.5 m along arm's y, a sphere.
+        let text = r#"<robot name="t">
+              <link name="base"><collision><geometry><cylinder radius="0.1" length="0.2"/></geometry></collision></link>
+              <link name="arm"><collision><origin xyz="0 0.3 0"/><geometry><box size="0.1 0.6 0.1"/></geometry></collision></link>
+              <link name="hand"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
+              <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+                <origin xyz="0 0 0.4"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+              <joint name="fix" type="fixed"><parent link="arm"/><child link="hand"/><origin xyz="0 0.5 0"/></joint>
+            </robot>"#;
+        let model = arm_from_urdf(text, &ChainSelection::default()).unwrap();
+        let geometry = model.collision_geometry().unwrap();
+        let names: Vec<(&str, Option<usize>)> = geometry
+            .iter()
+            .map(|l| (l.link.as_str(), l.joint))
+            .collect();
+        assert_eq!(names, [("base", None), ("arm", Some(0)), ("hand", Some(0))]);
+        assert!(matches!(
+            geometry[0].parts[0].1,
+            GeometryShape::Cylinder { .. }
+        ));
+        let q = 0.7;
+        let mut ws = ArmWorkspace::new(&model);
+        model.forward_kinematics(&mut ws, &[q]).unwrap();
+        // By URDF's own composition: base_from_arm = T(0, 0, 0.4) Rx(q).
+        let base_from_arm = Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.4),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), q),
+        );
+        for (link, in_link) in [
+            (1, Vector3::new(0.0, 0.3, 0.0)),
+            (2, Vector3::new(0.0, 0.5, 0.0)),
+        ] {
+            let (pose, _) = &geometry[link].parts[0];
+            let got = ws.base_from_joint(0) * pose * nalgebra::Point3::origin();
+            let want = base_from_arm * nalgebra::Point3::from(in_link);
+            assert!((got - want).norm() < 1e-12, "{link}: {got} vs {want}");
+        }
     }
 
     #[test]
