@@ -58,6 +58,10 @@ pub enum TaskErrorKind {
     /// The arms and grasps do not make a cooperative system (e.g. fewer than 2 arms).
     #[error(transparent)]
     Grasp(#[from] GraspError),
+    /// The collision check's geometry cannot be built (a robot file's collision data, a mesh).
+    // TaskError shows its kind, not a source chain: the cause is written out here.
+    #[error("the collision geometry cannot be built: {}", crate::error_chain(.0))]
+    Collision(coop_collision::CollisionError),
     /// The file, or what it asks for, is above one of coop's limits
     /// ([`MAX_TASK_FILE_BYTES`](super::MAX_TASK_FILE_BYTES), [`MAX_ARMS`](super::MAX_ARMS)).
     #[error("{0}")]

@@ -18,6 +18,41 @@ pub(super) struct TaskFile {
     pub(super) arms: Vec<ArmSection>,
     pub(super) object: Option<ObjectSection>,
     pub(super) motion: MotionSection,
+    pub(super) collision: Option<CollisionSection>,
+    #[serde(default)]
+    pub(super) obstacles: Vec<ObstacleSection>,
+}
+
+/// `[collision]`: what the check keeps apart and where meshes are found.
+#[derive(Deserialize, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CollisionSection {
+    pub(super) check: Option<bool>,
+    pub(super) margin: Option<f64>,
+    pub(super) floor: Option<f64>,
+    pub(super) allow: Option<Vec<ExactArray<String, 2>>>,
+    pub(super) package_paths: Option<Vec<String>>,
+}
+
+/// A shape of the task file: `[[obstacles]]`, an arm's `tool_geometry`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ShapeSection {
+    pub(super) shape: String,
+    pub(super) size: Option<Vec<f64>>,
+    pub(super) file: Option<String>,
+    pub(super) pose: Option<PoseSection>,
+}
+
+/// `[[obstacles]]`: a named shape fixed in the world.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ObstacleSection {
+    pub(super) name: String,
+    pub(super) shape: String,
+    pub(super) size: Option<Vec<f64>>,
+    pub(super) file: Option<String>,
+    pub(super) pose: Option<PoseSection>,
 }
 
 #[derive(Deserialize)]
@@ -68,6 +103,7 @@ pub(super) struct ArmSection {
     pub(super) near_deg: Option<Vec<f64>>,
     pub(super) q: Option<Vec<f64>>,
     pub(super) q_deg: Option<Vec<f64>>,
+    pub(super) tool_geometry: Option<ShapeSection>,
 }
 
 #[derive(Deserialize, Default)]
@@ -87,6 +123,7 @@ pub(super) type Three = ExactArray<f64, 3>;
 pub(super) struct ObjectSection {
     pub(super) pose: Option<PoseSection>,
     pub(super) size: Option<Three>,
+    pub(super) mesh: Option<String>,
 }
 
 #[derive(Deserialize)]

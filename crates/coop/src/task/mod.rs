@@ -36,6 +36,7 @@
 
 mod arm;
 mod check;
+mod collision;
 mod error;
 mod file;
 mod load;
@@ -48,6 +49,7 @@ mod settings;
 mod tests;
 
 pub use check::{MAX_ARMS, MAX_TASK_FILE_BYTES, steps_message};
+pub use collision::CollisionSetup;
 pub use error::{TaskError, TaskErrorKind};
 pub use load::{load_task, load_task_from_reader};
 pub use paper::{PAPER_TASK_PATH, PAPER_TASK_TOML};

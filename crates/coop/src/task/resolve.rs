@@ -9,6 +9,7 @@ use coop_se3::Isometry3;
 
 use super::arm::{initial_configuration, load_arm};
 use super::check::{MAX_ARMS, finite, finite3, optional_pose, steps_message, valid_name};
+use super::collision::{CollisionInput, resolve_collision};
 use super::error::{Kind, field_error};
 use super::file::{ArmSection, ObjectSection, OneOrMany, TaskFile, TaskSection};
 use super::motion::resolve_motion;
@@ -26,8 +27,10 @@ pub(super) fn resolve(
         task,
         planner,
         arms,
-        object,
+        object: object_section,
         motion,
+        collision,
+        obstacles,
     } = file;
     let TaskSection {
         name,
@@ -47,7 +50,7 @@ pub(super) fn resolve(
     }
     let resolved = resolve_arms(&arms, base_dir, robot_files)?;
     let master = master_index(&master, &resolved.task_arms)?;
-    let object = object.as_ref().map(resolve_object).transpose()?;
+    let object = object_section.as_ref().map(resolve_object).transpose()?;
     let world_from_object = object.as_ref().and_then(|o| o.world_from_object);
     let grasps = &resolved.grasps;
     let system = cooperative_system(
@@ -64,7 +67,19 @@ pub(super) fn resolve(
         world_from_object,
         grasps.object.get(master),
     )?;
-    Ok(Task {
+    let collision = resolve_collision(
+        &CollisionInput {
+            section: collision.as_ref(),
+            obstacles: &obstacles,
+            arms: &arms,
+            object: object_section.as_ref(),
+            world_from_object,
+            base_dir,
+        },
+        &system,
+        &resolved.task_arms,
+    )?;
+    let task = Task {
         name,
         description,
         source: source.to_owned(),
@@ -78,7 +93,13 @@ pub(super) fn resolve(
         config: settings,
         arms: resolved.task_arms,
         object,
-    })
+        collision,
+    };
+    // The scene's own checks (sizes, hulls, allowed pairs) once, when the task loads.
+    if let Some(Err(e)) = task.scene() {
+        return Err(Kind::Collision(e));
+    }
+    Ok(task)
 }
 
 /// What `[task]` asks to run.

@@ -113,6 +113,8 @@ pub struct Task {
     pub arms: Vec<TaskArm>,
     /// The object, if the task has an `[object]` table.
     pub object: Option<TaskObject>,
+    /// The collision check's bodies and rules, or `None` when the task has no check.
+    pub collision: Option<super::collision::CollisionSetup>,
 }
 
 impl Task {
