@@ -6,6 +6,7 @@ use std::path::Path;
 pub use coop_kinematics as kinematics;
 pub use coop_se3 as se3;
 
+pub use coop_collision as collision;
 pub use coop_grasp as grasp;
 pub use coop_metrics as metrics;
 pub use coop_planner as planner;

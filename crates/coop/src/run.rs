@@ -16,14 +16,19 @@ use coop_planner::{
 };
 
 use crate::task::Task;
+use coop_collision::{Checker, CollisionReport};
 
-/// What one run of a task gives: the planner's summary and every joint against its limits.
+/// What one run of a task gives: the planner's summary, every joint against its limits, and
+/// the collision check's findings when the task has one.
 #[derive(Clone, Debug)]
 pub struct TaskRun {
     /// The planner's summary (metrics, sigma_min, degraded steps, ...).
     pub summary: RunSummary,
     /// Each joint's range, peak speed and acceleration against its robot file's limits.
     pub limits: LimitCheck,
+    /// The smallest clearance, its pair, and every pair that came closer than the margin
+    /// (`None` when the task has no collision check: [`Task::scene`]).
+    pub collisions: Option<CollisionReport>,
 }
 
 impl TaskRun {
@@ -77,11 +82,16 @@ impl Task {
         config: &PlannerConfig,
         visitor: &mut V,
     ) -> Result<TaskRun, PlanError> {
-        let mut both = (Lend(visitor), LimitCheck::new(&self.system));
-        let summary = plan(&self.problem(), run, config, &mut both)?;
+        // The scene's errors were raised when the task loaded ([`Task::scene`]).
+        let scene = self.scene().and_then(Result::ok);
+        let collisions = CollisionVisitor(scene.as_ref().map(Checker::new));
+        let mut all = ((Lend(visitor), LimitCheck::new(&self.system)), collisions);
+        let summary = plan(&self.problem(), run, config, &mut all)?;
+        let ((_, limits), collisions) = all;
         Ok(TaskRun {
             summary,
-            limits: both.1,
+            limits,
+            collisions: collisions.0.map(|c| c.report()),
         })
     }
 
@@ -126,5 +136,16 @@ impl<V: StepVisitor> StepVisitor for Lend<'_, V> {
     #[inline]
     fn should_stop(&self) -> bool {
         self.0.should_stop()
+    }
+}
+
+/// The collision check, when the task has one, fed every instant.
+struct CollisionVisitor<'s>(Option<Checker<'s>>);
+
+impl StepVisitor for CollisionVisitor<'_> {
+    fn visit(&mut self, step: &StepView<'_>) {
+        if let Some(checker) = &mut self.0 {
+            checker.visit(step.t, step.q);
+        }
     }
 }

@@ -92,3 +92,102 @@ fn shape_mistakes_name_the_field() {
         assert!(message.contains(expected), "{message}");
     }
 }
+
+/// `bar.toml` with `edit` applied, written beside the fixtures.
+fn variant(name: &str, edit: impl Fn(String) -> String) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(dir().join("bar.toml")).unwrap();
+    let path = dir().join(format!("{name}.generated.toml"));
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+#[test]
+fn the_bar_task_plans_clear_of_the_beam_and_reports_its_closest_approach() {
+    let task = coop::load_task(dir().join("bar.toml")).unwrap();
+    let run = task.plan(200, coop::planner::Mode::Newton).unwrap();
+    let report = run.collisions.unwrap();
+    assert!(report.collisions.is_empty(), "{report:?}");
+    assert!(report.min_clearance > 0.01, "{report:?}");
+    assert!(report.closest.is_some());
+}
+
+#[test]
+fn two_arms_on_one_base_collide_at_t_0() {
+    let path = variant("one-base", |t| {
+        t.replace(
+            "base = { xyz = [2.0, 0.0, 0.0], rpy_deg = [0.0, 0.0, 180.0] }",
+            "base = { xyz = [0.0, 0.0, 0.0] }",
+        )
+        .replace(
+            "master_grasp_from_grasp = { xyz = [0.0, 0.8, 0.0], rpy_deg = [0.0, 0.0, 180.0] }",
+            "master_grasp_from_grasp = { xyz = [0.0, 0.3, 0.0] }",
+        )
+    });
+    let task = coop::load_task(&path).unwrap();
+    let run = task.plan(50, coop::planner::Mode::Newton).unwrap();
+    let report = run.collisions.unwrap();
+    let first = report
+        .collisions
+        .first()
+        .unwrap_or_else(|| panic!("{report:?}"));
+    assert!(
+        first.a.starts_with("left/") && first.b.starts_with("right/"),
+        "{first:?}"
+    );
+    assert_eq!(first.t_first, 0.0);
+}
+
+#[test]
+fn a_beam_in_the_bars_path_is_hit_within_a_segment_of_the_first_contact() {
+    // The bar (0.05 m thick) rises 0.25 m from z = 0.5: a beam 0.1 m thick centred at 0.7 has
+    // its underside at 0.65, which the bar's top comes within the 0.01 m margin of at z = 0.615.
+    let path = variant("low-beam", |t| {
+        t.replace(
+            "pose = { xyz = [1.0, 0.0, 1.1] }",
+            "pose = { xyz = [1.0, 0.0, 0.7] }",
+        )
+    });
+    let task = coop::load_task(&path).unwrap();
+    let n = 200;
+    let mut collector = coop::planner::PlanCollector::default();
+    let run = task
+        .plan_visited(n, coop::planner::Mode::Newton, &mut collector)
+        .unwrap();
+    let report = run.collisions.unwrap();
+    let is_hit = |c: &&coop::collision::Contact| {
+        (c.a == "object" && c.b == "obstacle:beam") || (c.b == "object" && c.a == "obstacle:beam")
+    };
+    let hit = report
+        .collisions
+        .iter()
+        .find(is_hit)
+        .unwrap_or_else(|| panic!("{report:?}"));
+    // The true first contact from the planned instants: the bar's centre is at the master's TCP
+    // height (its grasp offset is horizontal and the motion turns about the vertical only).
+    let arm = &task.system.arms()[0];
+    let mut ws = coop::kinematics::ArmWorkspace::new(&arm.model);
+    let heights: Vec<(f64, f64)> = collector
+        .plan()
+        .steps
+        .iter()
+        .map(|s| {
+            let tool =
+                arm.world_from_base * arm.model.forward_kinematics(&mut ws, &s.q[0]).unwrap();
+            (s.t, tool.translation.z)
+        })
+        .collect();
+    let k = heights.iter().position(|&(_, z)| z > 0.615).unwrap();
+    // Between instants the check follows the joints' linear interpolation, which may bulge
+    // above the chord: within one segment of the instants' crossing, then.
+    let dt = task.config.duration / n as f64;
+    let (before, at) = (heights[k - 1].0 - dt, heights[k].0);
+    assert!(
+        before <= hit.t_first && hit.t_first <= at,
+        "t_first {} not in [{before}, {at}]",
+        hit.t_first
+    );
+    assert!(hit.t_last == task.config.duration, "{hit:?}");
+    // Deepest when the bar's centre passes the beam's (z = 0.7): the overlap is half the two
+    // thicknesses, (0.05 + 0.1) / 2, inside the margin by 0.01 more.
+    assert!((hit.depth_max - (0.075 + 0.01)).abs() < 1e-3, "{hit:?}");
+}
