@@ -48,7 +48,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     print(&text)?;
     if !violations.is_empty() {
         bail!(
-            "task {}: limits crossed ({})",
+            "task {}: limits crossed or collisions ({})",
             task.name,
             violations.join("; ")
         );
@@ -90,9 +90,12 @@ fn check_mode(
     // A plan that fails after crossing a limit (e.g. the arm goes on past its range until
     // the grasp is out of reach) is reported with the limit crossed first: the table shows
     // the plan up to the failure.
-    let failure = match (result, check.first_violation()) {
-        (Ok(_), _) => None,
-        (Err(e), Some(_)) => Some(coop::error_chain(&e)),
+    let (failure, collisions) = match (result, check.first_violation()) {
+        (Ok(run), _) => (
+            None,
+            crate::collision_json::CollisionJson::of(run.collisions.as_ref()),
+        ),
+        (Err(e), Some(_)) => (Some(coop::error_chain(&e)), Default::default()),
         (Err(e), None) => bail!(
             "task {} ({}), {mode}, N = {n}: {}",
             task.name,
@@ -116,6 +119,16 @@ fn check_mode(
             violations.push(format!("{mode}, N = {n}: {words}"));
         }
         None => text += "every joint within its limits\n\n",
+    }
+    if let Some(words) = collisions.first_collision() {
+        text += &format!("first collision: {words}\n\n");
+        violations.push(format!("{mode}, N = {n}: collision: {words}"));
+    } else if let (Some(min), Some([a, b])) = (collisions.min_clearance_m, &collisions.closest_pair)
+    {
+        text += &format!(
+            "no collision: smallest clearance {:.1} mm, `{a}` and `{b}`\n\n",
+            min * 1e3
+        );
     }
     Ok(text)
 }

@@ -10,6 +10,7 @@ use coop::kinematics::{ArmModel, ChainSelection, RobotFileErrorKind, load_robot}
 
 mod argv;
 mod check_cmd;
+mod collision_json;
 mod ik_cmd;
 mod interrupt;
 mod layout_cmd;

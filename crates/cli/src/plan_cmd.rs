@@ -448,6 +448,7 @@ fn run_one(
     let run = result.map_err(|e| run_error(task, mode, n, &e))?;
     let check = &run.limits;
     let peak_speed_ratio = run.peak_speed_ratio();
+    let collision = crate::collision_json::CollisionJson::of(run.collisions.as_ref());
     let summary: RunSummary = run.summary;
     let m = &summary.metrics;
     Ok(RunJson {
@@ -481,6 +482,7 @@ fn run_one(
         within_limits: check.first_violation().is_none(),
         first_violation: check.first_violation().map(|v| task.describe_violation(v)),
         peak_speed_ratio,
+        collision,
         elapsed_s: elapsed,
     })
 }

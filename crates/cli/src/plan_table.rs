@@ -86,6 +86,11 @@ pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
     .map(|s| (*s).to_owned())
     .collect();
     header.extend(task.arms.iter().map(|a| format!("σ_min {}", a.name)));
+    // The clearance column only for a task with a collision check.
+    let checked = runs.iter().any(|r| r.collision.checked());
+    if checked {
+        header.push("clearance (mm)".into());
+    }
     header.extend(["t_f (s)".into(), "limits".into(), "time (ms)".into()]);
     table.set_header(header);
     for run in runs {
@@ -99,6 +104,9 @@ pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
             figure(run.master_orientation_error_max_rad.to_degrees()),
         ];
         row.extend(run.sigma_min.iter().map(|&s| figure(s)));
+        if checked {
+            row.push(clearance_cell(run));
+        }
         row.push(figure(run.duration_s));
         row.push(match (&run.first_violation, run.peak_speed_ratio) {
             (Some(_), _) => "crossed (see below)".into(),
@@ -112,6 +120,19 @@ pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
     for run in runs {
         if let Some(violation) = &run.first_violation {
             text += &format!("N = {}, {}: {violation}\n", run.steps, run.mode);
+        }
+        for c in run.collision.collisions.iter().flatten() {
+            text += &format!(
+                "N = {}, {}: collision: `{}` and `{}` from t = {:.3} to {:.3} s, {} mm inside the \
+                 margin at the deepest\n",
+                run.steps,
+                run.mode,
+                c.a,
+                c.b,
+                c.t_first,
+                c.t_last,
+                figure(c.depth_max_m * 1e3)
+            );
         }
         if let (Some(first), Some(last)) = (run.degraded_steps.first(), run.degraded_steps.last()) {
             let lowest = run
@@ -138,6 +159,18 @@ pub fn runs_table(task: &Task, runs: &[RunJson]) -> String {
         }
     }
     text
+}
+
+/// The smallest clearance (mm) and, after a collision, how many pairs collide.
+fn clearance_cell(run: &RunJson) -> String {
+    let value = run
+        .collision
+        .min_clearance_m
+        .map_or("-".to_owned(), |c| figure(c * 1e3));
+    match run.collision.collisions.as_deref() {
+        Some([]) | None => value,
+        Some(pairs) => format!("{value} ({} colliding)", pairs.len()),
+    }
 }
 
 /// Extra words for errors whose cause is often a unit mistake.

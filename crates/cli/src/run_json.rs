@@ -44,6 +44,9 @@ pub struct RunJson {
     pub(crate) first_violation: Option<String>,
     /// The largest peak joint speed over its limit (joints with a known limit), or null.
     pub(crate) peak_speed_ratio: Option<f64>,
+    /// The collision check: `min_clearance_m`, `closest_pair`, `collisions` (null without one).
+    #[serde(flatten)]
+    pub(crate) collision: crate::collision_json::CollisionJson,
     pub(crate) elapsed_s: f64,
 }
 

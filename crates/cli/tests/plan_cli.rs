@@ -41,6 +41,9 @@ fn runs(task: &str, extra: &[&str]) -> Vec<Run> {
         "degraded_steps",
         "eps_p_max_regular_m",
         "eps_p_max_degraded_m",
+        "min_clearance_m",
+        "closest_pair",
+        "collisions",
         "elapsed_s",
     ];
     value["runs"]
