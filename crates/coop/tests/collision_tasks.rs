@@ -191,3 +191,27 @@ fn a_beam_in_the_bars_path_is_hit_within_a_segment_of_the_first_contact() {
     // thicknesses, (0.05 + 0.1) / 2, inside the margin by 0.01 more.
     assert!((hit.depth_max - (0.075 + 0.01)).abs() < 1e-3, "{hit:?}");
 }
+
+#[test]
+fn layout_candidates_that_collide_are_infeasible_under_that_reason() {
+    // A pillar beside the right arm's base: the layouts that move the base onto it collide.
+    let path = variant("pillar", |t| {
+        t + "\n[[obstacles]]\nname = \"pillar\"\nshape = \"cylinder\"\nsize = [0.1, 1.0]\npose = { xyz = [2.0, -0.5, 0.5] }\n"
+    });
+    let task = coop::load_task(&path).unwrap();
+    let axes = coop::layout::parse_grid(&task, "right.y=-0.6:0.6:7").unwrap();
+    let evaluations = coop::layout::search(&task, &axes, 50, &|| {});
+    let counts = coop::layout::infeasible_counts(&evaluations);
+    assert!(
+        counts
+            .iter()
+            .any(|&(reason, n)| reason == "collision" && n >= 1),
+        "{counts:?}"
+    );
+    // y = -0.6 puts the base column inside the pillar; y = 0.6 is 1.1 m from it.
+    assert!(matches!(
+        evaluations[0].infeasible,
+        Some(coop::layout::Infeasible::Collision { .. })
+    ));
+    assert!(evaluations[6].score().is_some(), "{:?}", evaluations[6]);
+}

@@ -2,7 +2,7 @@
 //! what the search says about its grid (infeasible candidates by reason, a best on the edge).
 
 use coop_grasp::{CooperativeSystem, GraspError};
-use coop_planner::{LimitCheck, LimitKind, Mode, PlanError, PlannerConfig, Problem, Run, plan};
+use coop_planner::{LimitKind, Mode, PlanError, PlannerConfig, Run};
 use coop_se3::Isometry3;
 
 use super::{LayoutAxis, bases, candidate, candidate_count};
@@ -29,6 +29,18 @@ pub enum Infeasible {
     /// The plan failed (an arm cannot reach its grasp, a singularity, a failed step...).
     #[error("{}", crate::error_chain(.0))]
     Plan(PlanError),
+    /// The plan ran but two bodies came closer than the collision margin (the first pair).
+    #[error("`{a}` and `{b}` collide at t = {t:.3} s ({:.1} mm inside the margin)", depth * 1e3)]
+    Collision {
+        /// One body.
+        a: String,
+        /// The other.
+        b: String,
+        /// When they first do (s).
+        t: f64,
+        /// How far inside the margin at the deepest (m).
+        depth: f64,
+    },
     /// The plan ran but a joint crossed a limit.
     #[error("arm `{arm}` joint {joint} {} limit at t = {t:.3} s", kind.as_str())]
     Limit {
@@ -46,7 +58,7 @@ pub enum Infeasible {
 impl Infeasible {
     /// A short name of the reason, for counting candidates by it: `unreachable`, `initial
     /// configuration outside the limits`, `singular`, `step failed`, `not converged`,
-    /// `re-initialisation failed`, `position limit`, `velocity limit`, `acceleration limit`,
+    /// `re-initialisation failed`, `position limit`, `velocity limit`, `acceleration limit`, `collision`,
     /// `other plan error` or `invalid system`.
     pub fn reason(&self) -> &'static str {
         match self {
@@ -62,6 +74,7 @@ impl Infeasible {
                 PlanError::ReinitFailed { .. } => "re-initialisation failed",
                 _ => "other plan error",
             },
+            Infeasible::Collision { .. } => "collision",
             Infeasible::Limit { kind, .. } => match kind {
                 LimitKind::Position => "position limit",
                 LimitKind::Velocity => "velocity limit",
@@ -140,27 +153,39 @@ pub fn evaluate(
         check_joint_limits: false,
         ..task.config
     };
-    let mut check = LimitCheck::new(&system);
-    let problem = Problem {
-        system: &system,
-        ..task.problem()
+    // The task with the bases moved: its collision check moves with them.
+    let moved = Task {
+        system,
+        ..task.clone()
     };
     let run = Run {
         steps,
         mode: Mode::Newton,
     };
-    match plan(&problem, run, &config, &mut check) {
+    match moved.plan_with(run, &config, &mut ()) {
         Err(e) => infeasible(Infeasible::Plan(e)),
-        Ok(summary) => Evaluation {
-            values: values.clone(),
-            infeasible: check.first_violation().map(|v| Infeasible::Limit {
+        Ok(run) => {
+            let limit = run.limits.first_violation().map(|v| Infeasible::Limit {
                 arm: task.arms[v.arm].name.clone(),
                 joint: v.joint,
                 kind: v.kind,
                 t: v.t,
-            }),
-            sigma_min: Some(summary.sigma_min),
-        },
+            });
+            let collision = || {
+                let c = run.collisions.as_ref()?.collisions.first()?;
+                Some(Infeasible::Collision {
+                    a: c.a.clone(),
+                    b: c.b.clone(),
+                    t: c.t_first,
+                    depth: c.depth_max,
+                })
+            };
+            Evaluation {
+                values: values.clone(),
+                infeasible: limit.or_else(collision),
+                sigma_min: Some(run.summary.sigma_min),
+            }
+        }
     }
 }
 
