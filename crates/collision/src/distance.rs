@@ -4,7 +4,9 @@
 
 use coop_se3::Isometry3;
 use nalgebra::Point3;
+use parry3d_f64::math::Pose;
 use parry3d_f64::query;
+use parry3d_f64::shape::Shape;
 
 use crate::convert::pose;
 use crate::scene::Prepared;
@@ -35,6 +37,20 @@ fn height(world_from_floor: &Isometry3<f64>, point: &Point3<f64>) -> f64 {
     (world_from_floor.inverse() * point).z
 }
 
+/// The distance between two shapes (0 when they touch or overlap). Convex pairs go to GJK:
+/// parry's own box-box distance (`distance_cuboid_cuboid`) takes the points a separating axis
+/// projects to, which can be far from the closest pair (tens of millimetres too far for two
+/// boxes a few millimetres apart), and a distance too large is a collision missed.
+fn separation(pose_a: &Pose, a: &dyn Shape, pose_b: &Pose, b: &dyn Shape) -> f64 {
+    match (a.as_support_map(), b.as_support_map()) {
+        (Some(sa), Some(sb)) => {
+            query::details::distance_support_map_support_map(&pose_a.inv_mul(pose_b), sa, sb)
+        }
+        // A half-space with a convex shape: exact in parry (the support point's height).
+        _ => query::distance(pose_a, a, pose_b, b).map_or(f64::INFINITY, |d| d.distance),
+    }
+}
+
 /// The signed distance between the bodies (the smallest over their parts): positive apart,
 /// negative by the penetration depth.
 pub(crate) fn signed_distance(
@@ -48,9 +64,7 @@ pub(crate) fn signed_distance(
         let pose_a = pose(&(world_from_a * frame_from_pa));
         for (frame_from_pb, pb) in &b.parts {
             let pose_b = pose(&(world_from_b * frame_from_pb));
-            // Every pair of the shapes coop makes (convex shapes and half-spaces) is supported.
-            let d = query::distance(&pose_a, pa.as_ref(), &pose_b, pb.as_ref())
-                .map_or(f64::INFINITY, |d| d.distance);
+            let d = separation(&pose_a, pa.as_ref(), &pose_b, pb.as_ref());
             let d = if d > 0.0 {
                 d
             } else {

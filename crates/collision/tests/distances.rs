@@ -142,3 +142,71 @@ fn bad_sizes_name_the_body() {
         "body `obstacle:beam`: box size = -0.4 (give a positive, finite number of metres)"
     );
 }
+
+/// Points spread over a box's surface (a 9 x 9 grid on each face), in the world.
+fn surface(size: [f64; 3], pose: &Isometry3<f64>) -> Vec<nalgebra::Point3<f64>> {
+    let mut points = Vec::new();
+    for axis in 0..3 {
+        for side in [-0.5, 0.5] {
+            for i in 0..9 {
+                for j in 0..9 {
+                    let (u, v) = (i as f64 / 8.0 - 0.5, j as f64 / 8.0 - 0.5);
+                    let mut p = [0.0; 3];
+                    p[axis] = side * size[axis];
+                    p[(axis + 1) % 3] = u * size[(axis + 1) % 3];
+                    p[(axis + 2) % 3] = v * size[(axis + 2) % 3];
+                    points.push(pose * nalgebra::Point3::from(p));
+                }
+            }
+        }
+    }
+    points
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+
+    /// Two boxes apart: the check's distance is never above the closest pair of their sampled
+    /// surface points (an upper bound of the true distance). Parry's own box-box distance fails
+    /// this (it can return the distance of two points far from the closest ones), so coop
+    /// measures boxes by GJK.
+    #[test]
+    fn box_distances_are_never_above_a_sampled_pair(
+        size_a in proptest::array::uniform3(0.05..1.0f64),
+        size_b in proptest::array::uniform3(0.05..1.0f64),
+        offset in proptest::array::uniform3(-1.5..1.5f64),
+        rpy_a in proptest::array::uniform3(-3.1..3.1f64),
+        rpy_b in proptest::array::uniform3(-3.1..3.1f64),
+    ) {
+        let pa = Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_euler_angles(rpy_a[0], rpy_a[1], rpy_a[2]));
+        let pb = Isometry3::from_parts(Translation3::from(Vector3::from(offset)), UnitQuaternion::from_euler_angles(rpy_b[0], rpy_b[1], rpy_b[2]));
+        let d = clearance(Shape::Box { size: size_a }, pa, Shape::Box { size: size_b }, pb);
+        let (sa, sb) = (surface(size_a, &pa), surface(size_b, &pb));
+        let sampled = sa.iter().flat_map(|p| sb.iter().map(move |q| (p - q).norm())).fold(f64::INFINITY, f64::min);
+        proptest::prop_assert!(d <= sampled + 1e-9, "check {d}, sampled pair {sampled}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 256, ..Default::default() })]
+
+    /// The same, for the case parry's box-box distance gets wrong: a thin plate tilted under a
+    /// box, a few millimetres apart, faces nearly parallel (the fixture of
+    /// `tasks/paper-fixture.toml`).
+    #[test]
+    fn a_tilted_plate_just_under_a_box_is_measured_to_its_closest_pair(
+        tilt in 0.3..0.8f64,
+        gap in 0.001..0.02f64,
+        shift in -0.1..0.1f64,
+    ) {
+        let plate = [1.8, 0.8, 0.04];
+        let pa = Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_euler_angles(tilt, 0.0, 0.0));
+        // The plate's highest point: its +y top edge.
+        let top = 0.4 * tilt.sin() + 0.02 * tilt.cos();
+        let edge_y = 0.4 * tilt.cos() - 0.02 * tilt.sin();
+        let block = [0.4, 0.2, 0.06];
+        let pb = Isometry3::translation(0.4 + shift, edge_y, top + gap + 0.03);
+        let d = clearance(Shape::Box { size: plate }, pa, Shape::Box { size: block }, pb);
+        proptest::prop_assert!((d - gap).abs() < 1e-6, "check {d}, gap {gap}");
+    }
+}
