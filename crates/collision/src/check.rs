@@ -8,7 +8,7 @@ use coop_kinematics::ArmWorkspace;
 use coop_se3::Isometry3;
 
 use crate::body::Attachment;
-use crate::distance::{lower_bound, signed_distance};
+use crate::distance::{Scratch, lower_bound, signed_distance};
 use crate::report::{Accumulator, CollisionReport};
 use crate::scene::Scene;
 
@@ -49,6 +49,7 @@ pub struct Checker<'s> {
     /// Per body: how far any of its points can move during the current segment.
     motion: Vec<f64>,
     acc: Accumulator,
+    scratch: Scratch,
     evaluations: u64,
 }
 
@@ -79,6 +80,7 @@ impl<'s> Checker<'s> {
             lower: vec![0.0; scene.pairs.len()],
             motion: vec![0.0; scene.bodies.len()],
             acc: Accumulator::new(scene.pairs.len()),
+            scratch: Scratch::new(),
             evaluations: 0,
         }
     }
@@ -195,7 +197,7 @@ impl<'s> Checker<'s> {
             return rough - margin;
         }
         self.evaluations += 1;
-        let d = signed_distance(ba, &pa, bb, &pb);
+        let d = signed_distance(ba, &pa, bb, &pb, &mut self.scratch);
         self.acc.record(p, t, d, margin);
         d - margin
     }

@@ -4,8 +4,12 @@
 
 use coop_se3::Isometry3;
 use nalgebra::Point3;
-use parry3d_f64::math::Pose;
-use parry3d_f64::query;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::{
+    self,
+    epa::EPA,
+    gjk::{self, CsoPoint, GJKResult, VoronoiSimplex},
+};
 use parry3d_f64::shape::Shape;
 
 use crate::convert::pose;
@@ -37,18 +41,86 @@ fn height(world_from_floor: &Isometry3<f64>, point: &Point3<f64>) -> f64 {
     (world_from_floor.inverse() * point).z
 }
 
-/// The distance between two shapes (0 when they touch or overlap). Convex pairs go to GJK:
-/// parry's own box-box distance (`distance_cuboid_cuboid`) takes the points a separating axis
-/// projects to, which can be far from the closest pair (tens of millimetres too far for two
-/// boxes a few millimetres apart), and a distance too large is a collision missed.
-fn separation(pose_a: &Pose, a: &dyn Shape, pose_b: &Pose, b: &dyn Shape) -> f64 {
-    match (a.as_support_map(), b.as_support_map()) {
-        (Some(sa), Some(sb)) => {
-            query::details::distance_support_map_support_map(&pose_a.inv_mul(pose_b), sa, sb)
-        }
-        // A half-space with a convex shape: exact in parry (the support point's height).
-        _ => query::distance(pose_a, a, pose_b, b).map_or(f64::INFINITY, |d| d.distance),
+/// GJK's simplex and EPA's buffers, kept between queries: EPA allocates its polytope on first
+/// use and reuses it after, so the check allocates nothing per instant once warmed up.
+pub(crate) struct Scratch {
+    simplex: VoronoiSimplex,
+    epa: EPA,
+}
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scratch").finish_non_exhaustive()
     }
+}
+
+impl Scratch {
+    pub(crate) fn new() -> Self {
+        Scratch {
+            simplex: VoronoiSimplex::new(),
+            epa: EPA::new(),
+        }
+    }
+}
+
+/// The signed distance between two shapes: positive apart, negative by the penetration depth.
+/// Convex pairs go to GJK, and EPA when they overlap: parry's own box-box distance
+/// (`distance_cuboid_cuboid`) takes the points a separating axis projects to, which can be far
+/// from the closest pair (tens of millimetres too far for two boxes a few millimetres apart),
+/// and a distance too large is a collision missed.
+fn signed(
+    pose_a: &Pose,
+    a: &dyn Shape,
+    pose_b: &Pose,
+    b: &dyn Shape,
+    scratch: &mut Scratch,
+) -> f64 {
+    let (Some(sa), Some(sb)) = (a.as_support_map(), b.as_support_map()) else {
+        // A half-space with a convex shape: exact in parry (the support point's height).
+        let d = query::distance(pose_a, a, pose_b, b).map_or(f64::INFINITY, |d| d.distance);
+        return if d > 0.0 {
+            d
+        } else {
+            exact_depth(pose_a, a, pose_b, b)
+        };
+    };
+    let pos12 = pose_a.inv_mul(pose_b);
+    let dir = pos12.translation.try_normalize().unwrap_or(Vector::X);
+    scratch
+        .simplex
+        .reset(CsoPoint::from_shapes(&pos12, sa, sb, dir));
+    match gjk::closest_points(&pos12, sa, sb, f64::MAX, true, &mut scratch.simplex) {
+        GJKResult::ClosestPoints(p1, p2, _) => (p1 - p2).length(),
+        // Two spheres or two boxes: parry's closed form and separating axes, exact.
+        GJKResult::Intersection
+            if both(a, b, |s| s.as_ball().is_some() || s.as_cuboid().is_some()) =>
+        {
+            exact_depth(pose_a, a, pose_b, b)
+        }
+        GJKResult::Intersection => {
+            match scratch.epa.closest_points(&pos12, sa, sb, &scratch.simplex) {
+                Some((p1, p2, normal)) => (p2 - p1).dot(normal).min(0.0),
+                // EPA found no face (touching, or degenerate): the shapes meet.
+                None => 0.0,
+            }
+        }
+        // GJK did not converge: count the shapes as touching, never as apart.
+        _ => 0.0,
+    }
+}
+
+/// Whether both shapes are of a kind.
+fn both(a: &dyn Shape, b: &dyn Shape, kind: impl Fn(&dyn Shape) -> bool) -> bool {
+    kind(a) && kind(b)
+}
+
+/// The (negative) signed distance of two overlapping shapes by parry's contact query, for the
+/// pairs it solves in closed form (spheres, boxes by separating axes, a half-space).
+fn exact_depth(pose_a: &Pose, a: &dyn Shape, pose_b: &Pose, b: &dyn Shape) -> f64 {
+    query::contact(pose_a, a, pose_b, b, 0.0)
+        .ok()
+        .flatten()
+        .map_or(0.0, |c| c.dist.min(0.0))
 }
 
 /// The signed distance between the bodies (the smallest over their parts): positive apart,
@@ -58,21 +130,14 @@ pub(crate) fn signed_distance(
     world_from_a: &Isometry3<f64>,
     b: &Prepared,
     world_from_b: &Isometry3<f64>,
+    scratch: &mut Scratch,
 ) -> f64 {
     let mut smallest = f64::INFINITY;
     for (frame_from_pa, pa) in &a.parts {
         let pose_a = pose(&(world_from_a * frame_from_pa));
         for (frame_from_pb, pb) in &b.parts {
             let pose_b = pose(&(world_from_b * frame_from_pb));
-            let d = separation(&pose_a, pa.as_ref(), &pose_b, pb.as_ref());
-            let d = if d > 0.0 {
-                d
-            } else {
-                query::contact(&pose_a, pa.as_ref(), &pose_b, pb.as_ref(), 0.0)
-                    .ok()
-                    .flatten()
-                    .map_or(0.0, |c| c.dist.min(0.0))
-            };
+            let d = signed(&pose_a, pa.as_ref(), &pose_b, pb.as_ref(), scratch);
             smallest = smallest.min(d);
         }
     }
