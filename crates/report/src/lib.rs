@@ -11,6 +11,7 @@ mod error;
 mod figures;
 mod html;
 mod png;
+mod snapshots;
 mod write;
 
 pub use error::ReportError;

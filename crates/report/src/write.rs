@@ -6,7 +6,8 @@ use coop::planner::Mode;
 use coop::report_data::{Series, record};
 use coop::task::Task;
 
-use crate::figures::{error_figures, joint_figures, sigma_figure, snapshots_figure};
+use crate::figures::{error_figures, joint_figures, sigma_figure};
+use crate::snapshots::snapshots_figure;
 use crate::{FIGURES, REPORT_HTML, ReportError};
 
 /// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
