@@ -256,16 +256,24 @@ fn png_figures_have_the_svg_size_text_and_the_same_bytes_each_time() {
         out,
     ];
     stdout(&coop(&args));
-    for (name, width, height) in [
-        ("fig7-eps-p", 900, 560),
-        ("eps-o", 900, 560),
-        ("sigma-min", 900, 560),
-        ("fig6-snapshots", 1000, 760),
-        ("joints-arm1", 900, 560),
-        ("joints-arm2", 900, 560),
+    for name in [
+        "fig7-eps-p",
+        "eps-o",
+        "sigma-min",
+        "fig6-snapshots",
+        "joints-arm1",
+        "joints-arm2",
     ] {
         let png = Pixmap::load_png(dir.join(format!("{name}.png"))).unwrap();
-        assert_eq!((png.width(), png.height()), (width, height), "{name}");
+        let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+        let root = tags(&svg, "svg")[0];
+        let size = |key| attribute(root, key).unwrap().parse::<u32>().unwrap();
+        assert_eq!(
+            (png.width(), png.height()),
+            (size("width"), size("height")),
+            "{name}"
+        );
+        assert!(png.width() >= 900 && png.height() >= 560, "{name}");
         // The title is text: dark pixels in the band above the plot, where only the caption
         // is (no font would leave it white).
         let dark = (12..34)
@@ -287,4 +295,151 @@ fn png_figures_have_the_svg_size_text_and_the_same_bytes_each_time() {
         stderr.contains("--png: it applies to the figures of --report"),
         "{stderr}"
     );
+}
+
+/// The paper task's report with the task file's own N and modes (nine runs), written once for
+/// the tests that read it.
+fn default_paper_report() -> &'static Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = scratch("paper-default");
+        let out = dir.to_str().unwrap();
+        stdout(&coop(&["report", "tasks/paper-rx90l.toml", "--out", out]));
+        dir
+    })
+}
+
+/// The joint figures of a report, by file name.
+fn joint_files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("joints-") && n.ends_with(".svg"))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn every_curve_of_a_figure_has_a_colour_of_its_own() {
+    let dir = default_paper_report();
+    for name in ["fig7-eps-p.svg", "eps-o.svg"] {
+        let curves = curve_list(&std::fs::read_to_string(dir.join(name)).unwrap());
+        assert_eq!(curves.len(), 9, "{name}: three modes times three N");
+        let colours: std::collections::BTreeSet<&str> =
+            curves.iter().map(|c| c.colour.as_str()).collect();
+        assert_eq!(colours.len(), curves.len(), "{name}: {colours:?}");
+    }
+    // More arms than a qualitative palette has colours: still one colour per curve, and the 3D
+    // view gives each arm its curve's colour.
+    let ring = scratch("ring-12");
+    let task = ring.join("ring.toml");
+    let (task_path, out) = (task.to_str().unwrap(), ring.join("report"));
+    stdout(&coop(&[
+        "generate", "ring", "--arms", "12", "--out", task_path,
+    ]));
+    let out_path = out.to_str().unwrap();
+    let args = ["report", task_path, "--steps", "40", "--mode", "newton"];
+    stdout(&coop(&[&args[..], &["--out", out_path]].concat()));
+    let sigma = curve_list(&std::fs::read_to_string(out.join("sigma-min.svg")).unwrap());
+    assert_eq!(sigma.len(), 12);
+    let colours: std::collections::BTreeSet<String> =
+        sigma.iter().map(|c| c.colour.to_lowercase()).collect();
+    assert_eq!(colours.len(), 12, "{colours:?}");
+    let scene = scene(&std::fs::read_to_string(out.join("report.html")).unwrap());
+    for (arm, curve) in scene["arms"].as_array().unwrap().iter().zip(&sigma) {
+        assert_eq!(arm["colour"].as_str().unwrap(), curve.colour.to_lowercase());
+    }
+}
+
+/// The plotting area of a plotters SVG in its own units: the extent of its grid lines.
+fn plot_area(svg: &str) -> (f64, f64, f64, f64) {
+    let mut area = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for tag in tags(svg, "line") {
+        let at = |name| attribute(tag, name).unwrap().parse::<f64>().unwrap();
+        for (x, y) in [(at("x1"), at("y1")), (at("x2"), at("y2"))] {
+            area = (area.0.min(x), area.1.min(y), area.2.max(x), area.3.max(y));
+        }
+    }
+    area
+}
+
+#[test]
+fn legends_stand_outside_the_plotting_area() {
+    let dir = default_paper_report();
+    let mut names = vec!["fig7-eps-p.svg".to_owned(), "sigma-min.svg".to_owned()];
+    names.extend(joint_files(dir));
+    for name in names {
+        let svg = std::fs::read_to_string(dir.join(&name)).unwrap();
+        let (x0, y0, x1, y1) = plot_area(&svg);
+        assert!(x0 < x1 && y0 < y1, "{name}: no grid");
+        let labels: Vec<String> = if name.starts_with("fig7") {
+            ["open-loop", "closed-loop", "newton"]
+                .iter()
+                .flat_map(|m| [40, 400, 1000].map(|n| format!("{m}, N = {n}")))
+                .collect()
+        } else if name.starts_with("sigma") {
+            vec!["R1".into(), "R2".into(), "R3".into()]
+        } else {
+            (1..=6)
+                .flat_map(|j| [format!("q{j}"), format!("q{j} limit")])
+                .collect()
+        };
+        for label in &labels {
+            // The label's box: from its anchor, one font size down, 0.5 em per character.
+            let tag = svg
+                .split("<text")
+                .skip(1)
+                .find(|t| {
+                    let text = &t[t.find('>').unwrap() + 1..];
+                    text.trim_start().starts_with(&format!("{label}\n"))
+                })
+                .unwrap_or_else(|| panic!("{name}: no label {label}"));
+            let at = |n| attribute(tag, n).unwrap().parse::<f64>().unwrap();
+            let (x, y, size) = (at("x"), at("y"), at("font-size"));
+            let width = 0.5 * size * label.len() as f64;
+            let apart = x + width < x0 || x > x1 || y + size < y0 || y > y1;
+            assert!(
+                apart,
+                "{name}: label {label} at ({x}, {y}) inside the plot ({x0}, {y0})-({x1}, {y1})"
+            );
+        }
+    }
+}
+
+#[test]
+fn curves_are_drawn_finer_than_a_pixel() {
+    let dir = default_paper_report();
+    let mut names = vec![
+        "fig7-eps-p.svg".to_owned(),
+        "eps-o.svg".to_owned(),
+        "sigma-min.svg".to_owned(),
+    ];
+    names.extend(joint_files(dir));
+    for name in names {
+        let curves = curve_list(&std::fs::read_to_string(dir.join(&name)).unwrap());
+        // A staircase moves by whole pixels: its finest step between neighbouring vertices is
+        // one pixel. A smooth curve has steps well under that.
+        let finest = curves
+            .iter()
+            .flat_map(|c| c.points.windows(2).map(|w| (w[1].1 - w[0].1).abs()))
+            .filter(|&dy| dy > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        assert!(finest < 0.5, "{name}: steps of {finest} px at least");
+        let off_grid = curves
+            .iter()
+            .flat_map(|c| &c.points)
+            .filter(|(x, y)| x.fract() != 0.0 || y.fract() != 0.0)
+            .count();
+        let all: usize = curves.iter().map(|c| c.points.len()).sum();
+        assert!(
+            2 * off_grid > all,
+            "{name}: {off_grid} of {all} vertices between pixels"
+        );
+    }
 }

@@ -21,6 +21,7 @@ use coop::se3::Isometry3;
 use coop::task::Task;
 use serde::Serialize;
 
+use crate::palette::{hex, palette};
 use crate::{REPORT_HTML, ReportError};
 
 const THREE_CORE: &str = include_str!("../assets/three/three.core.min.js");
@@ -37,15 +38,11 @@ pub const THREE_VERSION: &str = "0.185.1";
 const CORE_IMPORT: &str = "\"./three.core.min.js\"";
 const CORE_SPECIFIER: &str = "three/core";
 
-/// Arm colours in the 3D view, the same order as the figures' curves.
-const ARM_COLOURS: [&str; 8] = [
-    "#c81e1e", "#1e3cc8", "#008c3c", "#e68200", "#9628aa", "#0096aa", "#785014", "#5a5a5a",
-];
-
 #[derive(Serialize)]
 struct SceneArm<'a> {
     name: &'a str,
-    colour: &'a str,
+    /// The arm's colour, as its curve's in the sigma_min figure.
+    colour: String,
 }
 
 #[derive(Serialize)]
@@ -120,10 +117,10 @@ fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, ReportError> 
         arms: task
             .arms
             .iter()
-            .enumerate()
-            .map(|(i, arm)| SceneArm {
+            .zip(palette(task.arms.len()))
+            .map(|(arm, colour)| SceneArm {
                 name: &arm.name,
-                colour: ARM_COLOURS[i % ARM_COLOURS.len()],
+                colour: hex(colour),
             })
             .collect(),
         object_size: object.map(|(_, size)| size),

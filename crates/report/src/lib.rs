@@ -7,9 +7,11 @@
 
 #![deny(missing_docs)]
 
+mod chart;
 mod error;
 mod figures;
 mod html;
+mod palette;
 mod png;
 mod snapshots;
 mod write;

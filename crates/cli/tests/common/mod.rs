@@ -65,15 +65,76 @@ pub fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// The curves of a plotters SVG: its 2-pixel polylines (axes, ticks, grid and limits are 1).
-pub fn curves(svg: &str) -> usize {
-    svg.split("<polyline")
-        .skip(1)
-        .filter(|element| {
-            let tag = &element[..element.find('>').unwrap()];
-            tag.contains("stroke-width=\"2\"")
+/// The value of attribute `name` in the tag `tag` (the text from `<` to `>`).
+pub fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let start = tag.find(&key)? + key.len();
+    Some(&tag[start..start + tag[start..].find('"')?])
+}
+
+/// The tags of the elements `<element ...>` of an SVG: their attributes, each after a space.
+pub fn tags<'a>(svg: &'a str, element: &str) -> Vec<&'a str> {
+    let open = format!("<{element} ");
+    svg.match_indices(&open)
+        .map(|(i, _)| {
+            let start = i + open.len() - 1;
+            let tag = &svg[start..start + svg[start..].find('>').unwrap()];
+            tag.strip_suffix('/').unwrap_or(tag)
         })
-        .count()
+        .collect()
+}
+
+/// Display pixels per user unit of an SVG: its `width` over its `viewBox` width (a figure may
+/// be drawn on a finer grid than it is shown at).
+pub fn pixels_per_unit(svg: &str) -> f64 {
+    let root = tags(svg, "svg")[0];
+    let width: f64 = attribute(root, "width").unwrap().parse().unwrap();
+    let view: Vec<f64> = attribute(root, "viewBox")
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    width / view[2]
+}
+
+/// A plotters curve: its stroke colour and its vertices in display pixels.
+pub struct Curve {
+    /// `stroke`, as `#RRGGBB`.
+    pub colour: String,
+    /// The vertices, in display pixels.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The curves of a plotters SVG: its polylines of more than two vertices drawn 2 display pixels
+/// wide (axes, ticks, grid and limits are 1 pixel; legend swatches have two vertices).
+pub fn curve_list(svg: &str) -> Vec<Curve> {
+    let scale = pixels_per_unit(svg);
+    tags(svg, "polyline")
+        .into_iter()
+        .filter(|tag| {
+            attribute(tag, "stroke-width").and_then(|w| w.parse::<f64>().ok()) == Some(2.0 / scale)
+        })
+        .map(|tag| Curve {
+            colour: attribute(tag, "stroke").unwrap().to_owned(),
+            points: attribute(tag, "points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (
+                        x.parse::<f64>().unwrap() * scale,
+                        y.parse::<f64>().unwrap() * scale,
+                    )
+                })
+                .collect(),
+        })
+        .filter(|c| c.points.len() > 2)
+        .collect()
+}
+
+/// The number of curves of a plotters SVG ([`curve_list`]).
+pub fn curves(svg: &str) -> usize {
+    curve_list(svg).len()
 }
 
 /// The texts of an SVG (`<text ...>TEXT</text>`).
