@@ -124,7 +124,7 @@ fn the_cli_plans_checks_and_draws_seven_joint_arms() {
         "--out",
         dir.to_str().unwrap(),
     ]));
-    let joints = std::fs::read_to_string(dir.join("joints-arm2.svg")).unwrap();
+    let joints = std::fs::read_to_string(dir.join("joints-P2.svg")).unwrap();
     assert_eq!(curves(&joints), 7);
     let labels = texts(&joints);
     for j in 1..=7 {

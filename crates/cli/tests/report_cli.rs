@@ -58,7 +58,7 @@ fn the_paper_report_has_one_curve_per_run_labelled_axes_and_the_joint_limits() {
         assert!(fig7.iter().any(|t| t == label), "{label}: {fig7:?}");
     }
     for arm in 1..=3 {
-        let svg = read(&format!("joints-arm{arm}.svg"));
+        let svg = read(&format!("joints-R{arm}.svg"));
         assert_eq!(curves(&svg), 6, "arm {arm}: six joints");
         let texts = texts(&svg);
         for j in 1..=6 {
@@ -121,7 +121,7 @@ fn a_four_arm_task_gets_a_joint_figure_per_arm() {
         dir.to_str().unwrap(),
     ]));
     for arm in 1..=4 {
-        assert!(dir.join(format!("joints-arm{arm}.svg")).exists());
+        assert!(dir.join(format!("joints-R{arm}.svg")).exists());
     }
     let sigma = std::fs::read_to_string(dir.join("sigma-min.svg")).unwrap();
     assert_eq!(curves(&sigma), 4);
@@ -144,7 +144,7 @@ fn plan_report_draws_the_figures_of_its_own_runs() {
     let fig7 = std::fs::read_to_string(dir.join("fig7-eps-p.svg")).unwrap();
     assert_eq!(curves(&fig7), 2);
     assert!(texts(&fig7).iter().any(|t| t == "closed-loop, N = 80"));
-    assert!(dir.join("joints-arm2.svg").exists());
+    assert!(dir.join("joints-right.svg").exists());
 }
 
 #[test]
@@ -261,8 +261,8 @@ fn png_figures_have_the_svg_size_text_and_the_same_bytes_each_time() {
         "eps-o",
         "sigma-min",
         "fig6-snapshots",
-        "joints-arm1",
-        "joints-arm2",
+        "joints-left",
+        "joints-right",
     ] {
         let png = Pixmap::load_png(dir.join(format!("{name}.png"))).unwrap();
         let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
@@ -442,4 +442,47 @@ fn curves_are_drawn_finer_than_a_pixel() {
             "{name}: {off_grid} of {all} vertices between pixels"
         );
     }
+}
+
+#[test]
+fn joint_figures_are_named_after_their_arms() {
+    let dir = default_paper_report();
+    let expected = ["joints-R1.svg", "joints-R2.svg", "joints-R3.svg"];
+    assert_eq!(joint_files(dir), expected);
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    for name in expected {
+        assert!(
+            html.contains(&format!("<figcaption>{name}</figcaption>")),
+            "{name}"
+        );
+    }
+    // Two arm names that give the same file name (`.` is not kept, and some file systems do
+    // not tell case apart): each figure gets the arm's number too, and both are kept.
+    let scratch = scratch("arm-names");
+    std::fs::create_dir_all(&scratch).unwrap();
+    let robots = Path::new(REPO).join("robots");
+    let text = std::fs::read_to_string(Path::new(REPO).join("tasks/two-arms-bar.toml"))
+        .unwrap()
+        .replace("\"left\"", "\"Bar.1\"")
+        .replace("\"right\"", "\"bar_1\"")
+        .replace("../robots", robots.to_str().unwrap());
+    let task = scratch.join("task.toml");
+    std::fs::write(&task, text).unwrap();
+    let out = scratch.join("report");
+    stdout(&coop(&[
+        "report",
+        task.to_str().unwrap(),
+        "--steps",
+        "40",
+        "--mode",
+        "newton",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert_eq!(
+        joint_files(&out),
+        ["joints-Bar_1.1.svg", "joints-bar_1.2.svg"]
+    );
+    let first = texts(&std::fs::read_to_string(out.join("joints-Bar_1.1.svg")).unwrap());
+    assert!(first.iter().any(|t| t.contains("arm Bar.1 ")), "{first:?}");
 }

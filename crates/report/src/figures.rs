@@ -1,6 +1,7 @@
 //! The line figures of a report, from its runs: Fig. 7 (eps_p), eps_o, sigma_min and each arm's
-//! joints against their limits, drawn by [`crate::chart`].
+//! joints against their limits, drawn by [`crate::chart`]; and the joint figures' file names.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use coop::report_data::Series;
@@ -61,10 +62,11 @@ pub(crate) fn sigma_figure(task: &Task, last: &Series, dir: &Path) -> Result<(),
     .write(dir, FIGURES[2])
 }
 
-/// `joints-arm<i>.svg`: each arm's joints along `last`, with their finite limits dashed in the
-/// joint's colour.
+/// Each arm's joints along `last`, with their finite limits dashed in the joint's colour, into
+/// the file [`joint_figure_names`] gives the arm.
 pub(crate) fn joint_figures(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
-    for (i, arm) in task.system.arms().iter().enumerate() {
+    let names = joint_figure_names(task.arms.iter().map(|a| a.name.as_str()));
+    for (i, (arm, file)) in task.system.arms().iter().zip(&names).enumerate() {
         let joint_names: Vec<String> = (1..=arm.model.dof()).map(|j| format!("q{j}")).collect();
         let curves = joint_names
             .iter()
@@ -105,7 +107,78 @@ pub(crate) fn joint_figures(task: &Task, last: &Series, dir: &Path) -> Result<()
             curves,
             levels,
         }
-        .write(dir, &format!("joints-arm{}.svg", i + 1))?;
+        .write(dir, file)?;
     }
     Ok(())
+}
+
+/// The longest arm name kept in a file name (file systems allow 255 bytes).
+const NAME_IN_FILE: usize = 64;
+
+/// Each arm's joint figure: `joints-<name>.svg`, the name kept to ASCII letters, digits, `-`
+/// and `_` (any other character becomes `_`, at most [`NAME_IN_FILE`] of them), so that it is a
+/// file name on every system and a plain word in a URL. Arms whose kept names are the same
+/// apart from case (one file where case does not count) get their number too:
+/// `joints-<name>.<i>.svg`, `i` from 1 in task order; no kept name has a `.`, so these stay
+/// apart from every other.
+pub(crate) fn joint_figure_names<'a>(arms: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let kept: Vec<String> = arms
+        .into_iter()
+        .map(|name| {
+            name.chars()
+                .map(|c| match c {
+                    'a'..='z' | 'A'..='Z' | '0'..='9' | '-' | '_' => c,
+                    _ => '_',
+                })
+                .take(NAME_IN_FILE)
+                .collect()
+        })
+        .collect();
+    let mut count: HashMap<String, usize> = HashMap::new();
+    for name in &kept {
+        *count.entry(name.to_ascii_lowercase()).or_default() += 1;
+    }
+    kept.iter()
+        .enumerate()
+        .map(|(i, name)| {
+            if count[&name.to_ascii_lowercase()] > 1 {
+                format!("joints-{name}.{}.svg", i + 1)
+            } else {
+                format!("joints-{name}.svg")
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_figures_are_named_by_arm_and_never_share_a_file() {
+        assert_eq!(
+            joint_figure_names(["R1", "slave-2", "left_arm"]),
+            ["joints-R1.svg", "joints-slave-2.svg", "joints-left_arm.svg"]
+        );
+        // `.` and letters beyond ASCII are not kept; `R1` and `r1` are one file where case does
+        // not count.
+        let names = joint_figure_names(["a.b", "a_b", "R1", "r1", "bras-é", "bras-ü", "c"]);
+        assert_eq!(
+            names,
+            [
+                "joints-a_b.1.svg",
+                "joints-a_b.2.svg",
+                "joints-R1.3.svg",
+                "joints-r1.4.svg",
+                "joints-bras-_.5.svg",
+                "joints-bras-_.6.svg",
+                "joints-c.svg",
+            ]
+        );
+        let long = "x".repeat(300);
+        assert_eq!(
+            joint_figure_names([long.as_str()])[0].len(),
+            "joints-.svg".len() + NAME_IN_FILE
+        );
+    }
 }

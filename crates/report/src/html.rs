@@ -82,7 +82,7 @@ fn pose7(pose: &Isometry3<f64>) -> [f64; 7] {
     [p.x, p.y, p.z, q.x, q.y, q.z, q.w].map(round6)
 }
 
-/// The animation of the last run (the one `joints-arm<i>.svg` and Fig. 6 show).
+/// The animation of the last run (the one the joint figures and Fig. 6 show).
 fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, ReportError> {
     let mut ws = workspaces(task);
     let object = grasp_from_object(task, run);

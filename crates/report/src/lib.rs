@@ -20,7 +20,8 @@ pub use error::ReportError;
 pub use png::rasterise;
 pub use write::write_report;
 
-/// The figures a report writes, besides one `joints-arm<i>.svg` per arm.
+/// The figures a report writes, besides one `joints-<arm name>.svg` per arm (the name made safe
+/// for a file name, and kept apart from another arm's that comes out the same).
 pub const FIGURES: [&str; 4] = [
     "fig7-eps-p.svg",
     "eps-o.svg",

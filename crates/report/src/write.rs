@@ -6,7 +6,7 @@ use coop::planner::Mode;
 use coop::report_data::{Series, record};
 use coop::task::Task;
 
-use crate::figures::{error_figures, joint_figures, sigma_figure};
+use crate::figures::{error_figures, joint_figure_names, joint_figures, sigma_figure};
 use crate::snapshots::snapshots_figure;
 use crate::{FIGURES, REPORT_HTML, ReportError};
 
@@ -62,7 +62,9 @@ pub fn write_report(
 /// and the page.
 fn file_names(task: &Task, png: bool) -> Vec<String> {
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
-    names.extend((1..=task.system.len()).map(|i| format!("joints-arm{i}.svg")));
+    names.extend(joint_figure_names(
+        task.arms.iter().map(|a| a.name.as_str()),
+    ));
     if png {
         let pngs: Vec<String> = names.iter().map(|n| n.replace(".svg", ".png")).collect();
         names.extend(pngs);
