@@ -10,15 +10,17 @@ use nalgebra::Point3;
 
 use crate::task::Task;
 
+/// Instants of the 3D animation of `report.html`, evenly spread from t = 0 to t_f (each one
 /// the plan's state at that instant, not an interpolation).
 pub const ANIMATION_FRAMES: usize = 301;
 
 /// Snapshots in `fig6-snapshots.svg`: t = 0, t_f / 12, ..., t_f, as the paper's Fig. 6.
 pub const SNAPSHOTS: usize = 13;
 
-/// The most points drawn per curve: longer runs are thinned to it, keeping each bin's largest
-/// error so that no peak is lost.
-pub const POINTS_PER_CURVE: usize = 2000;
+/// The most bins a curve is thinned to, about one per pixel column of a line figure's plot (784
+/// pixels wide): a longer run's instants are binned, each bin drawn as one point that keeps
+/// the bin's largest errors, so that no peak is lost (the curve also has its point at t = 0).
+pub const POINTS_PER_CURVE: usize = 800;
 
 /// Smallest error drawn on the log axes (exact zeros would have no place on them).
 pub const FLOOR: f64 = 1e-16;
@@ -40,6 +42,16 @@ pub struct Frame {
     pub degraded: bool,
 }
 
+/// What [`record`] keeps of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    /// The error curves and the summary: what Fig. 7 and the result table show of every run.
+    Errors,
+    /// Also each arm's joints and sigma_min along the curves, the snapshots and the animation:
+    /// what the figures of one run show (the joints, sigma_min, Fig. 6, the 3D view).
+    Everything,
+}
+
 /// What one run left for the figures.
 #[derive(Clone, Debug)]
 pub struct Series {
@@ -55,13 +67,15 @@ pub struct Series {
     pub eps_p_mm: Vec<f64>,
     /// eps_o (deg) at `t`: each bin's largest, at least [`FLOOR`].
     pub eps_o_deg: Vec<f64>,
-    /// Per arm, its joints at `t`.
+    /// Per arm, its joints at `t` (empty with [`Detail::Errors`]).
     pub q: Vec<Vec<Joints>>,
-    /// Per arm, its smallest singular value at `t`.
+    /// Per arm, its smallest singular value at `t` (empty with [`Detail::Errors`]).
     pub sigma: Vec<Vec<f64>>,
-    /// At each snapshot instant: its time, each arm's configuration, the desired master grasp.
+    /// At each snapshot instant: its time, each arm's configuration, the desired master grasp
+    /// (none with [`Detail::Errors`]).
     pub snapshots: Vec<(f64, Vec<Joints>, Isometry3<f64>)>,
-    /// At most [`ANIMATION_FRAMES`] instants, evenly spread from t = 0 to t_f.
+    /// At most [`ANIMATION_FRAMES`] instants, evenly spread from t = 0 to t_f (none with
+    /// [`Detail::Errors`]).
     pub frames: Vec<Frame>,
     /// The planner's summary (set once the run is over; always set by [`record`]).
     pub summary: Option<RunSummary>,
@@ -69,12 +83,12 @@ pub struct Series {
     pub violation: Option<String>,
 }
 
-/// Plans `task` for `n` steps in `mode` and records what the figures show of it.
+/// Plans `task` for `n` steps in `mode` and records what the figures show of it, in `detail`.
 ///
 /// # Errors
 ///
 /// The planner's.
-pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
+pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Series, PlanError> {
     let m = task.system.len();
     // A plan slowed near a singularity (`singularity = "damped"`) takes more than N steps:
     // learn how many first (a plan takes milliseconds), so that the curves, the snapshots and
@@ -83,6 +97,7 @@ pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
         Some(_) => task.plan(n, mode).map_or(n, |run| run.summary.steps_taken),
         None => n,
     };
+    let everything = detail == Detail::Everything;
     let stride = total.div_ceil(POINTS_PER_CURVE).max(1);
     let mut series = Series {
         label: format!("{mode}, N = {n}"),
@@ -91,20 +106,15 @@ pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
         t: Vec::new(),
         eps_p_mm: Vec::new(),
         eps_o_deg: Vec::new(),
-        q: vec![Vec::new(); m],
-        sigma: vec![Vec::new(); m],
+        q: vec![Vec::new(); if everything { m } else { 0 }],
+        sigma: vec![Vec::new(); if everything { m } else { 0 }],
         snapshots: Vec::new(),
         frames: Vec::new(),
         summary: None,
         violation: None,
     };
-    let snapshot_steps: Vec<usize> = (0..SNAPSHOTS)
-        .map(|i| (i * total + (SNAPSHOTS - 1) / 2) / (SNAPSHOTS - 1))
-        .collect();
-    let frames = ANIMATION_FRAMES.min(total + 1);
-    let frame_steps: Vec<usize> = (0..frames)
-        .map(|i| (i * total + (frames - 1) / 2) / (frames - 1).max(1))
-        .collect();
+    let snapshot_steps = spread(SNAPSHOTS, total, everything);
+    let frame_steps = spread(ANIMATION_FRAMES.min(total + 1), total, everything);
     let mut next_frame = 0;
     // Each bin of `stride` instants keeps its largest errors and its last state.
     let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
@@ -135,9 +145,11 @@ pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
             series.t.push(step.t);
             series.eps_p_mm.push(bin_p.max(FLOOR));
             series.eps_o_deg.push(bin_o.max(FLOOR));
-            for i in 0..m {
-                series.q[i].push(step.q[i].clone());
-                series.sigma[i].push(step.sigma_min[i]);
+            for (i, q) in series.q.iter_mut().enumerate() {
+                q.push(step.q[i].clone());
+            }
+            for (i, sigma) in series.sigma.iter_mut().enumerate() {
+                sigma.push(step.sigma_min[i]);
             }
             bin_p = 0.0;
             bin_o = 0.0;
@@ -150,6 +162,17 @@ pub fn record(task: &Task, n: usize, mode: Mode) -> Result<Series, PlanError> {
         .map(|v| task.describe_violation(v));
     series.summary = Some(run.summary);
     Ok(series)
+}
+
+/// `count` steps of `0..=total`, evenly spread from the first to the last (repeated where
+/// `count` exceeds the steps); none unless `wanted`.
+fn spread(count: usize, total: usize, wanted: bool) -> Vec<usize> {
+    if !wanted {
+        return Vec::new();
+    }
+    (0..count)
+        .map(|i| (i * total + (count - 1) / 2) / (count - 1).max(1))
+        .collect()
 }
 
 /// One FK workspace per arm.

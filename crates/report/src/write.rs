@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use coop::planner::Mode;
-use coop::report_data::{Series, record};
+use coop::report_data::{Detail, Series, record};
 use coop::task::Task;
 
 use crate::figures::{error_figures, joint_figure_names, joint_figures, sigma_figure};
@@ -73,19 +73,28 @@ fn file_names(task: &Task, png: bool) -> Vec<String> {
     names
 }
 
-/// Every (mode, N) run of the report, in that order, recorded for the figures.
+/// Every (mode, N) run of the report, in that order, recorded for the figures: the last in full
+/// (the figures of one run show it), the others' error curves only, so that a task of many arms
+/// does not keep every run's joints and animation.
 fn record_runs(task: &Task, steps: &[usize], modes: &[Mode]) -> Result<Vec<Series>, ReportError> {
-    let mut runs = Vec::new();
-    for &mode in modes {
-        for &n in steps {
-            let series = record(task, n, mode).map_err(|source| ReportError::Plan {
-                task: task.name.clone(),
-                mode,
-                steps: n,
-                source,
-            })?;
-            runs.push(series);
-        }
+    let pairs: Vec<(Mode, usize)> = modes
+        .iter()
+        .flat_map(|&mode| steps.iter().map(move |&n| (mode, n)))
+        .collect();
+    let mut runs = Vec::with_capacity(pairs.len());
+    for (k, &(mode, n)) in pairs.iter().enumerate() {
+        let detail = if k + 1 == pairs.len() {
+            Detail::Everything
+        } else {
+            Detail::Errors
+        };
+        let series = record(task, n, mode, detail).map_err(|source| ReportError::Plan {
+            task: task.name.clone(),
+            mode,
+            steps: n,
+            source,
+        })?;
+        runs.push(series);
     }
     Ok(runs)
 }
