@@ -36,6 +36,13 @@ const ROW: u32 = 20;
 const SWATCH: u32 = 24;
 const GAP: u32 = 6;
 const PAD: u32 = 10;
+/// The dashes of a level: each dash is an SVG element of its own (plotters' SVG has no dash
+/// pattern), so they are long, keeping a figure of many limits small.
+const DASH: u32 = 12;
+const DASH_GAP: u32 = 8;
+/// Light grid lines between two labelled ones: enough to read a value off, few enough that
+/// the grid is not most of the file.
+const LIGHT_LINES: usize = 4;
 /// Font sizes of the title and of the labels (pixels).
 const TITLE_FONT: u32 = 20;
 const LABEL_FONT: u32 = 12;
@@ -138,6 +145,7 @@ impl LineFigure<'_> {
             .light_line_style(BLACK.mix(0.1).stroke_width(FINE))
             .axis_style(BLACK.stroke_width(FINE))
             .set_all_tick_mark_size(5 * FINE)
+            .max_light_lines(LIGHT_LINES)
             .draw()?;
         for (curve, colour) in self.curves.iter().zip(colours) {
             chart.draw_series(LineSeries::new(
@@ -149,8 +157,8 @@ impl LineFigure<'_> {
         for level in &self.levels {
             chart.draw_series(DashedLineSeries::new(
                 [(0.0, level.y), (t_max, level.y)],
-                6 * FINE,
-                4 * FINE,
+                DASH * FINE,
+                DASH_GAP * FINE,
                 level_style(colours, level.curve),
             ))?;
         }
@@ -265,7 +273,8 @@ impl<'a> Legend<'a> {
             let swatch = vec![(px(x), y), (px(x + SWATCH), y)];
             if dashed {
                 let style = level_style(colours, curve);
-                area.draw(&DashedPathElement::new(swatch, 6 * FINE, 4 * FINE, style))?;
+                let (dash, gap) = (DASH * FINE / 2, DASH_GAP * FINE / 2);
+                area.draw(&DashedPathElement::new(swatch, dash, gap, style))?;
             } else {
                 let colour = colours.get(curve).copied().unwrap_or(BLACK);
                 area.draw(&PathElement::new(swatch, colour.stroke_width(2 * FINE)))?;
