@@ -162,16 +162,20 @@ fn report_html_is_offline_and_its_box_sits_in_the_grippers() {
     ]));
     assert!(out.contains("report.html"), "{out}");
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    // Nothing to fetch: every figure and script is a data: URL (base64 has no "://"), and the
-    // page forbids any other source.
+    // Nothing to fetch: the figures are inline, the scripts packed (base64 has no "://"), and
+    // the page forbids any other source.
     assert!(!html.contains("://"), "a URL in the page");
     assert!(html.contains("content=\"default-src 'none'; script-src 'unsafe-inline' data:;"));
     assert_eq!(
-        html.matches("<img alt=").count(),
+        html.matches("<figure><svg role=\"img\"").count(),
         4 + 4,
         "four figures, four joint figures"
     );
-    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 8);
+    assert!(!html.contains("<img"));
+    // The numbers are packed: the data block is a few strings, not an array per frame.
+    let data = scene_data(&html);
+    assert_eq!(data["frames"], 41);
+    assert!(data["points"].is_string() && data["tools"].is_string());
     // The results table: one row per run.
     for run in [
         "<td>closed-loop</td><td>40</td>",
@@ -229,7 +233,8 @@ fn report_html_is_offline_and_its_box_sits_in_the_grippers() {
             assert_eq!(&points[21..], &tool[..3]);
             let expected = world_from_object * nalgebra::Point3::new(grasp[0], grasp[1], grasp[2]);
             let gap = (expected.coords - nalgebra::Vector3::new(tool[0], tool[1], tool[2])).norm();
-            // Positions are rounded to 1 um in the page; the newton plan itself is exact.
+            // Positions are f32 in the page (0.25 um within 4 m); the newton plan itself is
+            // exact.
             assert!(
                 gap < 5e-6,
                 "arm {i} at t = {}: {gap} m from its grasp",
@@ -485,4 +490,31 @@ fn joint_figures_are_named_after_their_arms() {
     );
     let first = texts(&std::fs::read_to_string(out.join("joints-Bar_1.1.svg")).unwrap());
     assert!(first.iter().any(|t| t.contains("arm Bar.1 ")), "{first:?}");
+}
+
+#[test]
+fn the_paper_report_html_is_under_a_megabyte() {
+    let html = default_paper_report().join("report.html");
+    let bytes = std::fs::metadata(html).unwrap().len();
+    assert!(bytes < 1_000_000, "report.html: {bytes} bytes");
+}
+
+#[test]
+fn a_long_plan_is_animated_at_no_more_than_2000_instants_from_start_to_end() {
+    let dir = scratch("long-plan");
+    let out = dir.to_str().unwrap();
+    let args = ["report", "tasks/two-arms-bar.toml", "--steps", "5000"];
+    stdout(&coop(
+        &[&args[..], &["--mode", "open-loop", "--out", out]].concat(),
+    ));
+    let scene = scene(&std::fs::read_to_string(dir.join("report.html")).unwrap());
+    let t: Vec<f64> = scene["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["t"].as_f64().unwrap())
+        .collect();
+    assert!(t.len() > 1 && t.len() <= 2000, "{} frames", t.len());
+    assert_eq!((t[0], t[t.len() - 1]), (0.0, 2.0));
+    assert!(t.windows(2).all(|w| w[0] < w[1]));
 }

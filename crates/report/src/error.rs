@@ -54,7 +54,7 @@ pub enum ReportError {
         source: io::Error,
     },
     /// plotters could not draw a figure (its error type is generic over the backend, so its
-    /// message is kept).
+    /// message is kept), or wrote an SVG root this report cannot resize or embed.
     #[error("{}: cannot draw the figure: {message}", .path.display())]
     Draw {
         /// The figure.

@@ -1,132 +1,35 @@
-//! `report.html`: one self-contained page per report: the task
-//! summary, the result table, the SVG figures, and a 3D animation of the plan drawn by three.js.
+//! `report.html`: one self-contained page per report: the task summary, the result table, a
+//! 3D animation of the plan drawn by three.js, and the SVG figures.
 //!
-//! Self-contained means the page opens offline from a `file://` URL: the figures are `data:`
-//! images, three.js (vendored in `crates/report/assets/three/`, see its SOURCE.md) is embedded as
-//! `data:` modules behind an import map, the plan's poses are a JSON block, and a
-//! Content-Security-Policy forbids every fetch, so a page that reached for the network would fail
-//! loudly in the browser test (`crates/cli/tests/browser/`) rather than work by luck.
+//! Self-contained means the page opens offline from a `file://` URL: the figures are inline
+//! `<svg>` elements, three.js (vendored in `crates/report/assets/three/`, see its SOURCE.md) is
+//! packed in the page ([`crate::modules`]) and loaded as `data:` modules, the plan's poses are
+//! a JSON block of packed numbers ([`crate::scene`]), and a Content-Security-Policy forbids
+//! every fetch, so a page that reached for the network would fail loudly in the browser test
+//! (`crates/cli/tests/browser/`) rather than work by luck.
 //!
-//! All kinematics happens here, in Rust: each frame carries the world positions of every joint
-//! origin and the tool poses, computed by the same forward kinematics as the plan. The page's
-//! script (`assets/report/viewer.js`) only places meshes.
+//! The page is written as it is put together, straight into its file, so that a report of
+//! many arms never holds it whole in memory.
 
 use std::fmt::Write as _;
+use std::io::{self, Write};
 use std::path::Path;
 
-use base64::Engine as _;
-use base64::engine::general_purpose::STANDARD as BASE64;
-use coop::report_data::{Series, arm_geometry, grasp_from_object, workspaces};
-use coop::se3::Isometry3;
+use coop::files::{AtomicFile, FileError};
+use coop::report_data::Series;
 use coop::task::Task;
-use serde::Serialize;
 
-use crate::palette::{hex, palette};
+use crate::modules::{THREE_VERSION, packed_modules};
+use crate::scene::{Scene, scene, write_script_json};
 use crate::{REPORT_HTML, ReportError};
 
-const THREE_CORE: &str = include_str!("../assets/three/three.core.min.js");
-const THREE_MODULE: &str = include_str!("../assets/three/three.module.min.js");
-const ORBIT_CONTROLS: &str = include_str!("../assets/three/OrbitControls.js");
+const BOOT: &str = include_str!("../assets/report/boot.js");
 const VIEWER: &str = include_str!("../assets/report/viewer.js");
 const STYLE: &str = include_str!("../assets/report/report.css");
 
-/// The vendored three.js release (assets/three/SOURCE.md).
-pub const THREE_VERSION: &str = "0.185.1";
-
-/// How `three.module.min.js` imports its core, and the bare name the import map gives it (a
-/// relative specifier has no base to resolve against inside a `data:` URL).
-const CORE_IMPORT: &str = "\"./three.core.min.js\"";
-const CORE_SPECIFIER: &str = "three/core";
-
-#[derive(Serialize)]
-struct SceneArm<'a> {
-    name: &'a str,
-    /// The arm's colour, as its curve's in the sigma_min figure.
-    colour: String,
-}
-
-#[derive(Serialize)]
-struct SceneFrame {
-    t: f64,
-    eps_p_mm: f64,
-    eps_o_deg: f64,
-    /// Per arm: x, y, z of its base, each joint origin and its tool point, flattened (m).
-    points: Vec<Vec<f64>>,
-    /// Per arm: the tool pose as x, y, z, qx, qy, qz, qw.
-    tools: Vec<[f64; 7]>,
-    /// The object box's pose (x, y, z, qx, qy, qz, qw); absent without an `[object] size`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    object: Option<[f64; 7]>,
-    /// Reached by a degraded step (damped and slowed near a singularity); absent otherwise.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    degraded: bool,
-}
-
-#[derive(Serialize)]
-struct Scene<'a> {
-    task: &'a str,
-    run: &'a str,
-    arms: Vec<SceneArm<'a>>,
-    object_size: Option<[f64; 3]>,
-    frames: Vec<SceneFrame>,
-}
-
-/// Micrometres and millionths of a quaternion unit: far below what a screen shows, and it keeps
-/// a 301-frame animation of three arms near 200 kB.
-fn round6(x: f64) -> f64 {
-    (x * 1e6).round() / 1e6
-}
-
-fn pose7(pose: &Isometry3<f64>) -> [f64; 7] {
-    let (p, q) = (pose.translation.vector, pose.rotation.coords);
-    [p.x, p.y, p.z, q.x, q.y, q.z, q.w].map(round6)
-}
-
-/// The animation of the last run (the one the joint figures and Fig. 6 show).
-fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, ReportError> {
-    let mut ws = workspaces(task);
-    let object = grasp_from_object(task, run);
-    let mut frames = Vec::with_capacity(run.frames.len());
-    for f in &run.frames {
-        let arms = arm_geometry(task, &mut ws, &f.q)?;
-        frames.push(SceneFrame {
-            t: f.t,
-            // Exactly zero at t = 0: kept, the page prints it as 0.
-            eps_p_mm: f.eps_p_mm,
-            eps_o_deg: f.eps_o_deg,
-            points: arms
-                .iter()
-                .map(|(points, _)| {
-                    points
-                        .iter()
-                        .flat_map(|p| [p.x, p.y, p.z])
-                        .map(round6)
-                        .collect()
-                })
-                .collect(),
-            tools: arms.iter().map(|(_, tool)| pose7(tool)).collect(),
-            object: object
-                .as_ref()
-                .map(|(offset, _)| pose7(&(f.desired_world_from_master_grasp * offset))),
-            degraded: f.degraded,
-        });
-    }
-    Ok(Scene {
-        task: &task.name,
-        run: &run.label,
-        arms: task
-            .arms
-            .iter()
-            .zip(palette(task.arms.len()))
-            .map(|(arm, colour)| SceneArm {
-                name: &arm.name,
-                colour: hex(colour),
-            })
-            .collect(),
-        object_size: object.map(|(_, size)| size),
-        frames,
-    })
-}
+/// The SVG namespace that plotters declares on its root: implied inside HTML, and left out of
+/// the page so that it holds no URL at all.
+const SVG_NAMESPACE: &str = " xmlns=\"http://www.w3.org/2000/svg\"";
 
 /// Text for HTML element content and attribute values.
 fn escape(text: &str) -> String {
@@ -142,38 +45,6 @@ fn escape(text: &str) -> String {
         }
     }
     out
-}
-
-fn data_url(mime: &str, bytes: &[u8]) -> String {
-    format!("data:{mime};base64,{}", BASE64.encode(bytes))
-}
-
-/// The import map that lets the page's module say `import ... from 'three'` with no network.
-fn import_map() -> Result<String, ReportError> {
-    // The one change to the vendored files (assets/three/SOURCE.md); checked so that a
-    // three.js update that moves the import is caught here, not in a blank page.
-    if !THREE_MODULE.contains(CORE_IMPORT) {
-        return Err(ReportError::Assets(
-            "the vendored three.module.min.js no longer imports its core as the import map expects",
-        ));
-    }
-    // It imports from its core and re-exports it: both name the same file.
-    let module = THREE_MODULE.replace(CORE_IMPORT, &format!("\"{CORE_SPECIFIER}\""));
-    let js = |text: &str| data_url("text/javascript", text.as_bytes());
-    let map = serde_json::json!({
-        "imports": {
-            CORE_SPECIFIER: js(THREE_CORE),
-            "three": js(&module),
-            "three/addons/controls/OrbitControls.js": js(ORBIT_CONTROLS),
-        }
-    });
-    Ok(map.to_string())
-}
-
-/// JSON inside a `<script>` element: `<` escaped so no `</script>` or `<!--` can end or
-/// change the element (JSON allows `\u003c` wherever `<` may stand, which is inside strings).
-fn script_json<T: Serialize>(value: &T) -> Result<String, ReportError> {
-    Ok(serde_json::to_string(value)?.replace('<', "\\u003c"))
 }
 
 fn format_mm(x: f64) -> String {
@@ -269,34 +140,91 @@ pub fn write(
     let Some(last) = runs.last() else {
         return Err(ReportError::NoRuns);
     };
+    for script in [BOOT, VIEWER] {
+        if script.contains("</script") {
+            return Err(ReportError::Assets(
+                "boot.js and viewer.js must not contain a closing script tag",
+            ));
+        }
+    }
     let scene = scene(task, last)?;
-    let mut figures = String::new();
-    for name in svgs {
-        let file = dir.join(name);
-        let bytes = std::fs::read(&file).map_err(|source| ReportError::Read {
-            path: file.clone(),
+    let mut file = AtomicFile::create(dir, REPORT_HTML)?;
+    let temporary = file.temporary().to_owned();
+    let written = Page {
+        task,
+        runs,
+        last,
+        scene: &scene,
+        dir,
+        svgs,
+    }
+    .write(file.writer())
+    .map_err(|e| match e {
+        PageError::Report(e) => e,
+        PageError::Io(source) => FileError::Write {
+            path: temporary,
             source,
-        })?;
-        let _ = write!(
-            figures,
-            "<figure><img alt=\"{0}\" src=\"{1}\"><figcaption>{0}</figcaption></figure>",
-            escape(name),
-            data_url("image/svg+xml", &bytes)
-        );
+        }
+        .into(),
+    });
+    match written {
+        Ok(()) => Ok(file.commit()?),
+        Err(e) => {
+            file.discard();
+            Err(e)
+        }
     }
-    if VIEWER.contains("</script") {
-        return Err(ReportError::Assets(
-            "viewer.js must not contain a closing script tag",
-        ));
+}
+
+/// A failure while writing the page: its file's, or the report's own.
+enum PageError {
+    Io(io::Error),
+    Report(ReportError),
+}
+
+impl From<io::Error> for PageError {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
     }
-    let title = escape(&task.name);
-    let description = if task.description.is_empty() {
-        String::new()
-    } else {
-        format!("<p>{}</p>", escape(&task.description))
-    };
-    let html = format!(
-        r#"<!DOCTYPE html>
+}
+
+impl From<ReportError> for PageError {
+    fn from(e: ReportError) -> Self {
+        Self::Report(e)
+    }
+}
+
+impl From<serde_json::Error> for PageError {
+    fn from(e: serde_json::Error) -> Self {
+        if e.is_io() {
+            Self::Io(e.into())
+        } else {
+            Self::Report(e.into())
+        }
+    }
+}
+
+/// What the page shows.
+struct Page<'a> {
+    task: &'a Task,
+    runs: &'a [Series],
+    last: &'a Series,
+    scene: &'a Scene<'a>,
+    dir: &'a Path,
+    svgs: &'a [&'a String],
+}
+
+impl Page<'_> {
+    fn write(&self, out: &mut impl Write) -> Result<(), PageError> {
+        let (task, title) = (self.task, escape(&self.task.name));
+        let description = if task.description.is_empty() {
+            String::new()
+        } else {
+            format!("<p>{}</p>", escape(&task.description))
+        };
+        write!(
+            out,
+            r#"<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
@@ -304,7 +232,6 @@ pub fn write(
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>coop report: {title}</title>
 <style>{STYLE}</style>
-<script type="importmap">{import_map}</script>
 </head>
 <body>
 <h1>coop report: {title}</h1>
@@ -325,28 +252,58 @@ pub fn write(
 (forward kinematics of the planned joints at {frames} instants); the box rides on the desired
 master grasp.</p>
 <h2>Figures</h2>
-<div id="figures">{figures}</div>
-<p class="source">3D view: three.js {three} (MIT licence), embedded.</p>
-<script type="application/json" id="coop-data">{data}</script>
-<script type="module">{VIEWER}</script>
-</body>
-</html>
+<div id="figures">
 "#,
-        import_map = import_map()?,
-        source = escape(&task.source.display().to_string()),
-        version = env!("CARGO_PKG_VERSION"),
-        summary = summary_tables(task),
-        results = results_table(task, runs),
-        run = escape(&last.label),
-        frames = scene.frames.len(),
-        three = THREE_VERSION,
-        data = script_json(&scene)?,
-    );
-    Ok(coop::files::write_atomically(
-        dir,
-        REPORT_HTML,
-        html.as_bytes(),
-    )?)
+            source = escape(&task.source.display().to_string()),
+            version = env!("CARGO_PKG_VERSION"),
+            summary = summary_tables(task),
+            results = results_table(task, self.runs),
+            run = escape(&self.last.label),
+            frames = self.scene.frames,
+        )?;
+        for name in self.svgs {
+            self.figure(out, name)?;
+        }
+        write!(
+            out,
+            "</div>\n<p class=\"source\">3D view: three.js {THREE_VERSION} (MIT licence), embedded.</p>\n\
+             <script type=\"application/json\" id=\"coop-data\">"
+        )?;
+        write_script_json(&mut *out, self.scene)?;
+        write!(
+            out,
+            "</script>\n<script type=\"application/json\" id=\"coop-modules\">{}</script>\n\
+             <script type=\"text/plain\" id=\"coop-viewer\">{VIEWER}</script>\n\
+             <script>{BOOT}</script>\n</body>\n</html>\n",
+            packed_modules()?
+        )?;
+        Ok(())
+    }
+
+    /// The figure `name` of the report's directory, inline, captioned with its file name.
+    fn figure(&self, out: &mut impl Write, name: &str) -> Result<(), PageError> {
+        let file = self.dir.join(name);
+        let svg = std::fs::read_to_string(&file).map_err(|source| ReportError::Read {
+            path: file.clone(),
+            source,
+        })?;
+        let Some(root) = svg.strip_prefix("<svg ") else {
+            return Err(ReportError::Draw {
+                path: file,
+                message: "not an SVG root this page can embed".to_owned(),
+            }
+            .into());
+        };
+        let end = root.find('>').unwrap_or(0);
+        let name = escape(name);
+        writeln!(
+            out,
+            "<figure><svg role=\"img\" aria-label=\"{name}\" {}{}<figcaption>{name}</figcaption></figure>",
+            root[..end].replace(SVG_NAMESPACE, ""),
+            &root[end..],
+        )?;
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -359,29 +316,5 @@ mod tests {
             escape(r#"<a href="x">'&'</a>"#),
             "&lt;a href=&quot;x&quot;&gt;&#39;&amp;&#39;&lt;/a&gt;"
         );
-    }
-
-    #[test]
-    fn script_json_cannot_close_its_element() {
-        let text = script_json(&"</script><!--").unwrap();
-        assert!(!text.contains('<'));
-        assert_eq!(
-            serde_json::from_str::<String>(&text).unwrap(),
-            "</script><!--"
-        );
-    }
-
-    #[test]
-    fn the_import_map_leaves_no_relative_import() {
-        let map: serde_json::Value = serde_json::from_str(&import_map().unwrap()).unwrap();
-        let three = map["imports"]["three"].as_str().unwrap();
-        let encoded = three.strip_prefix("data:text/javascript;base64,").unwrap();
-        let module = String::from_utf8(BASE64.decode(encoded).unwrap()).unwrap();
-        assert!(!module.contains("from\"./"));
-        assert_eq!(
-            module.matches("\"three/core\"").count(),
-            THREE_MODULE.matches(CORE_IMPORT).count()
-        );
-        assert!(map["imports"][CORE_SPECIFIER].is_string());
     }
 }

@@ -11,8 +11,10 @@ mod chart;
 mod error;
 mod figures;
 mod html;
+mod modules;
 mod palette;
 mod png;
+mod scene;
 mod snapshots;
 mod write;
 

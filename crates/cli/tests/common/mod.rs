@@ -149,12 +149,93 @@ pub fn texts(svg: &str) -> Vec<String> {
         .collect()
 }
 
-/// The JSON block of report.html that its 3D view animates.
-pub fn scene(html: &str) -> serde_json::Value {
+/// The data block of report.html that its 3D view animates, as written (numbers packed).
+pub fn scene_data(html: &str) -> serde_json::Value {
     let open = "<script type=\"application/json\" id=\"coop-data\">";
     let start = html.find(open).unwrap() + open.len();
     let end = start + html[start..].find("</script>").unwrap();
     serde_json::from_str(&html[start..end]).unwrap()
+}
+
+/// Little-endian numbers of `width` bytes, base64-encoded, as `f64`.
+fn unpack(value: &serde_json::Value, width: usize) -> Vec<f64> {
+    use base64::Engine as _;
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(value.as_str().unwrap())
+        .unwrap();
+    assert_eq!(bytes.len() % width, 0);
+    bytes
+        .chunks(width)
+        .map(|b| match width {
+            4 => f64::from(f32::from_le_bytes(b.try_into().unwrap())),
+            _ => f64::from_le_bytes(b.try_into().unwrap()),
+        })
+        .collect()
+}
+
+/// The animation of report.html, unpacked from [`scene_data`]: `frames` is an array of
+/// `{t, eps_p_mm, eps_o_deg, points: [per arm: x, y, z, ...], tools: [per arm: 7 numbers],
+/// object: 7 numbers or absent, degraded}`, the other fields as written.
+pub fn scene(html: &str) -> serde_json::Value {
+    use serde_json::{Value, json};
+    let mut data = scene_data(html);
+    let count = data["frames"].as_u64().unwrap() as usize;
+    let column = |name: &str, width| {
+        let values = unpack(&data[name], width);
+        assert_eq!(values.len() % count.max(1), 0, "{name}");
+        values
+    };
+    let (t, eps_p, eps_o) = (
+        column("t", 8),
+        column("eps_p_mm", 8),
+        column("eps_o_deg", 8),
+    );
+    let (points, tools) = (column("points", 4), column("tools", 4));
+    let object = data.get("object").map(|_| column("object", 4));
+    let per_arm: Vec<usize> = data["arms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| 3 * a["points"].as_u64().unwrap() as usize)
+        .collect();
+    let stride: usize = per_arm.iter().sum();
+    assert_eq!(points.len(), count * stride);
+    assert_eq!(tools.len(), count * 7 * per_arm.len());
+    let degraded: Vec<u64> = data["degraded"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k.as_u64().unwrap())
+        .collect();
+    let frames: Vec<Value> = (0..count)
+        .map(|k| {
+            let mut start = k * stride;
+            let arms: Vec<&[f64]> = per_arm
+                .iter()
+                .map(|&n| {
+                    start += n;
+                    &points[start - n..start]
+                })
+                .collect();
+            let tools: Vec<&[f64]> = tools[k * 7 * per_arm.len()..(k + 1) * 7 * per_arm.len()]
+                .chunks(7)
+                .collect();
+            let mut frame = json!({
+                "t": t[k],
+                "eps_p_mm": eps_p[k],
+                "eps_o_deg": eps_o[k],
+                "points": arms,
+                "tools": tools,
+                "degraded": degraded.contains(&(k as u64)),
+            });
+            if let Some(object) = &object {
+                frame["object"] = json!(&object[7 * k..7 * k + 7]);
+            }
+            frame
+        })
+        .collect();
+    data["frames"] = Value::Array(frames);
+    data
 }
 
 /// `tasks/NAME.toml` of the repository, loaded by the library.

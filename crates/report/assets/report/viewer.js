@@ -1,12 +1,39 @@
-// The 3D animation of report.html (written by `coop report`, crates/coop/src/report_html.rs).
-// The report writer computed every pose in Rust (forward kinematics of the planned joints); this
-// file only draws them with three.js: no kinematics here. Frames are world-frame positions in
-// metres, z up (docs/architecture.md, conventions).
+// The 3D animation of report.html (written by `coop report`, crates/report/src/html.rs, started
+// by boot.js once three.js is unpacked). The report writer computed every pose in Rust (forward
+// kinematics of the planned joints); this file only draws them with three.js: no kinematics
+// here. Positions are world-frame metres, z up (docs/architecture.md, conventions).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 const data = JSON.parse(document.getElementById('coop-data').textContent);
-const frames = data.frames;
+
+// The numbers travel packed (crates/report/src/scene.rs): base64 of little-endian f64 (times,
+// errors) or f32 (positions, quaternions), read through a DataView whatever the machine's order.
+function unpack(base64, width) {
+  const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+  const view = new DataView(bytes.buffer);
+  const values = new Float64Array(bytes.length / width);
+  for (let k = 0; k < values.length; k++) {
+    values[k] = width === 4 ? view.getFloat32(4 * k, true) : view.getFloat64(8 * k, true);
+  }
+  return values;
+}
+const count = data.frames;
+const times = unpack(data.t, 8);
+const epsP = unpack(data.eps_p_mm, 8);
+const epsO = unpack(data.eps_o_deg, 8);
+const points = unpack(data.points, 4);
+const tools = unpack(data.tools, 4);
+const poses = data.object ? unpack(data.object, 4) : null;
+const degraded = new Set(data.degraded);
+// Where each arm's points start within a frame, and how many numbers a frame has.
+const starts = [];
+let stride = 0;
+for (const arm of data.arms) {
+  starts.push(stride);
+  stride += 3 * arm.points;
+}
+
 const status = document.getElementById('viewer-status');
 const view = document.getElementById('viewer');
 const slider = document.getElementById('time');
@@ -34,12 +61,9 @@ scene.add(sun);
 
 // The scene's extent over the whole plan: camera, grid and joint sizes follow it.
 const box = new THREE.Box3();
-for (const f of frames) {
-  for (const arm of f.points) {
-    for (let k = 0; k < arm.length; k += 3) {
-      box.expandByPoint(new THREE.Vector3(arm[k], arm[k + 1], arm[k + 2]));
-    }
-  }
+const point = new THREE.Vector3();
+for (let k = 0; k < points.length; k += 3) {
+  box.expandByPoint(point.set(points[k], points[k + 1], points[k + 2]));
 }
 const centre = box.getCenter(new THREE.Vector3());
 const size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.1);
@@ -65,15 +89,14 @@ const unitSphere = new THREE.SphereGeometry(1, 16, 12);
 const arms = data.arms.map((arm) => {
   const material = new THREE.MeshStandardMaterial({ color: arm.colour, roughness: 0.6 });
   const joint = new THREE.MeshStandardMaterial({ color: 0x30343a, roughness: 0.5 });
-  const count = frames[0].points[0].length / 3;
   const links = [];
   const spheres = [];
-  for (let k = 0; k < count; k++) {
+  for (let k = 0; k < arm.points; k++) {
     const s = new THREE.Mesh(unitSphere, joint);
     s.scale.setScalar(k === 0 ? 2 * linkRadius : 1.3 * linkRadius);
     scene.add(s);
     spheres.push(s);
-    if (k + 1 < count) {
+    if (k + 1 < arm.points) {
       const c = new THREE.Mesh(unitCylinder, material);
       scene.add(c);
       links.push(c);
@@ -108,15 +131,14 @@ const from = new THREE.Vector3();
 const to = new THREE.Vector3();
 
 function show(index) {
-  const f = frames[index];
-  f.points.forEach((p, i) => {
-    const arm = arms[i];
+  arms.forEach((arm, i) => {
+    const p = index * stride + starts[i];
     for (let k = 0; k < arm.spheres.length; k++) {
-      arm.spheres[k].position.set(p[3 * k], p[3 * k + 1], p[3 * k + 2]);
+      arm.spheres[k].position.set(points[p + 3 * k], points[p + 3 * k + 1], points[p + 3 * k + 2]);
     }
     for (let k = 0; k < arm.links.length; k++) {
-      from.set(p[3 * k], p[3 * k + 1], p[3 * k + 2]);
-      to.set(p[3 * k + 3], p[3 * k + 4], p[3 * k + 5]);
+      from.set(points[p + 3 * k], points[p + 3 * k + 1], points[p + 3 * k + 2]);
+      to.set(points[p + 3 * k + 3], points[p + 3 * k + 4], points[p + 3 * k + 5]);
       const link = arm.links[k];
       const length = from.distanceTo(to);
       link.visible = length > 1e-9;
@@ -126,36 +148,40 @@ function show(index) {
         link.quaternion.setFromUnitVectors(up, to.clone().sub(from).divideScalar(length));
       }
     }
-    const t = f.tools[i];
-    arm.tool.position.set(t[0], t[1], t[2]);
-    arm.tool.quaternion.set(t[3], t[4], t[5], t[6]);
+    const t = (index * arms.length + i) * 7;
+    arm.tool.position.set(tools[t], tools[t + 1], tools[t + 2]);
+    arm.tool.quaternion.set(tools[t + 3], tools[t + 4], tools[t + 5], tools[t + 6]);
   });
   if (object) {
-    const o = f.object;
-    object.position.set(o[0], o[1], o[2]);
-    object.quaternion.set(o[3], o[4], o[5], o[6]);
+    const o = index * 7;
+    object.position.set(poses[o], poses[o + 1], poses[o + 2]);
+    object.quaternion.set(poses[o + 3], poses[o + 4], poses[o + 5], poses[o + 6]);
   } else {
-    outline.geometry.setFromPoints(f.tools.map((t) => new THREE.Vector3(t[0], t[1], t[2])));
+    const corners = arms.map((_, i) => {
+      const t = (index * arms.length + i) * 7;
+      return new THREE.Vector3(tools[t], tools[t + 1], tools[t + 2]);
+    });
+    outline.geometry.setFromPoints(corners);
   }
   readout.textContent =
-    `t = ${f.t.toFixed(3)} s   eps_p = ${f.eps_p_mm.toExponential(3)} mm   ` +
-    `eps_o = ${f.eps_o_deg.toExponential(3)} deg` +
-    (f.degraded ? '   near a singularity: damped, slowed' : '');
+    `t = ${times[index].toFixed(3)} s   eps_p = ${epsP[index].toExponential(3)} mm   ` +
+    `eps_o = ${epsO[index].toExponential(3)} deg` +
+    (degraded.has(index) ? '   near a singularity: damped, slowed' : '');
 }
 
 // Playback: the plan's t_f takes max(t_f, 4 s) of wall time, looping; the slider and the
 // playback share one clock in plan time.
-const duration = frames[frames.length - 1].t;
+const duration = times[count - 1];
 const rate = duration / Math.max(duration, 4);
 let playing = false;
 let clock = 0;
 let last = null;
 function frameAt(t) {
   let lo = 0;
-  let hi = frames.length - 1;
+  let hi = count - 1;
   while (lo < hi) {
     const mid = (lo + hi + 1) >> 1;
-    if (frames[mid].t <= t) lo = mid; else hi = mid - 1;
+    if (times[mid] <= t) lo = mid; else hi = mid - 1;
   }
   return lo;
 }
@@ -164,9 +190,9 @@ play.addEventListener('click', () => {
   play.textContent = playing ? 'Pause' : 'Play';
   last = null;
 });
-slider.max = String(frames.length - 1);
+slider.max = String(count - 1);
 slider.addEventListener('input', () => {
-  clock = frames[Number(slider.value)].t;
+  clock = times[Number(slider.value)];
   show(Number(slider.value));
 });
 window.addEventListener('resize', () => {
@@ -193,4 +219,4 @@ renderer.setAnimationLoop((now) => {
 });
 status.textContent = '';
 // For the browser test (crates/cli/tests/browser): the scene is built and drawing.
-window.coopViewer = { ready: true, frames: frames.length };
+window.coopViewer = { ready: true, frames: count };
