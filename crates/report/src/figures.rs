@@ -1,359 +1,87 @@
-//! The SVG figures of a report: Fig. 7 (eps_p), eps_o, sigma_min, Fig. 6 (snapshots) and each
-//! arm's joints against their limits.
+//! The line figures of a report, from its runs: Fig. 7 (eps_p), eps_o, sigma_min and each arm's
+//! joints against their limits, drawn by [`crate::chart`]; and the joint figures' file names.
 
+use std::collections::HashMap;
 use std::path::Path;
 
-use coop::report_data::{FLOOR, Series, arm_geometry, grasp_from_object, workspaces};
-use coop::se3::Vector3;
+use coop::report_data::Series;
 use coop::task::Task;
-use nalgebra::Point3;
-use plotters::prelude::*;
 
+use crate::chart::{Curve, Level, LineFigure};
 use crate::{FIGURES, ReportError};
-
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(200, 30, 30),
-    RGBColor(30, 60, 200),
-    RGBColor(0, 140, 60),
-    RGBColor(230, 130, 0),
-    RGBColor(150, 40, 170),
-    RGBColor(0, 150, 170),
-    RGBColor(120, 80, 20),
-    RGBColor(90, 90, 90),
-];
-
-type Curve<'a> = (&'a str, Vec<(f64, f64)>);
-
-/// One figure: curves against time, a log or linear y axis, labelled axes, a legend, and
-/// optional horizontal lines (`(label, y, colour index)`, dashed) such as joint limits.
-fn figure(
-    path: &Path,
-    title: &str,
-    y_label: &str,
-    log_y: bool,
-    curves: &[Curve<'_>],
-    lines: &[(String, f64, usize)],
-) -> Result<(), ReportError> {
-    let t_max = curves
-        .iter()
-        .flat_map(|(_, p)| p.iter().map(|&(t, _)| t))
-        .fold(0.0f64, f64::max)
-        .max(1e-9);
-    let ys = curves
-        .iter()
-        .flat_map(|(_, p)| p.iter().map(|&(_, y)| y))
-        .chain(lines.iter().map(|l| l.1))
-        .filter(|y| y.is_finite());
-    let (y_min, y_max) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
-        (lo.min(y), hi.max(y))
-    });
-    let (y_min, y_max) = if y_min <= y_max {
-        (y_min, y_max)
-    } else {
-        (0.0, 1.0)
-    };
-    // Errors grow with time: their legend goes where the curves are not.
-    let legend = if log_y {
-        SeriesLabelPosition::LowerRight
-    } else {
-        SeriesLabelPosition::UpperRight
-    };
-    let decimals = if y_max - y_min > 10.0 { 0 } else { 3 };
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut builder = ChartBuilder::on(&root);
-        builder
-            .caption(title, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(48)
-            .y_label_area_size(84);
-        macro_rules! finish {
-            ($chart:expr, $format:expr) => {{
-                let mut chart = $chart;
-                chart
-                    .configure_mesh()
-                    .x_desc("time (s)")
-                    .y_desc(y_label)
-                    .y_label_formatter(&$format)
-                    .draw()?;
-                for (k, (label, points)) in curves.iter().enumerate() {
-                    let colour = COLOURS[k % COLOURS.len()];
-                    chart
-                        .draw_series(LineSeries::new(
-                            points.iter().copied(),
-                            colour.stroke_width(2),
-                        ))?
-                        .label(*label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
-                }
-                let mut labelled = Vec::new();
-                for (label, y, k) in lines {
-                    let colour = COLOURS[k % COLOURS.len()].mix(0.6);
-                    let series = chart.draw_series(DashedLineSeries::new(
-                        [(0.0, *y), (t_max, *y)],
-                        6,
-                        4,
-                        colour.stroke_width(1),
-                    ))?;
-                    // One legend entry per label (a joint's lower and upper limit share one).
-                    if !labelled.contains(label) {
-                        labelled.push(label.clone());
-                        series.label(label.as_str()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour)
-                        });
-                    }
-                }
-                chart
-                    .configure_series_labels()
-                    .position(legend)
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .draw()?;
-            }};
-        }
-        if log_y {
-            let low = 10f64.powf(y_min.max(FLOOR).log10().floor());
-            let high = 10f64.powf(y_max.max(FLOOR).log10().ceil() + 0.01);
-            finish!(
-                builder.build_cartesian_2d(0.0..t_max, (low..high).log_scale())?,
-                |y: &f64| format!("{y:.0e}")
-            );
-        } else {
-            let pad = 0.05 * (y_max - y_min).max(1e-9);
-            finish!(
-                builder.build_cartesian_2d(0.0..t_max, (y_min - pad)..(y_max + pad))?,
-                |y: &f64| format!("{y:.decimals$}")
-            );
-        }
-        root.present()?;
-        Ok(())
-    };
-    draw().map_err(|e| ReportError::Draw {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })
-}
-
-/// The paper's Fig. 6: the arms (links as thick lines from joint origin to joint origin, the
-/// base and the tool marked) and the object (the box of the task's `[object] size`, or the
-/// polygon of the grasp points without one) at each snapshot instant, overlaid in one oblique
-/// view, the early instants light and the late ones dark, each labelled with its time.
-pub(crate) fn snapshots_figure(
-    path: &Path,
-    task: &Task,
-    series: &Series,
-) -> Result<(), ReportError> {
-    let shots = snapshots(task, series)?;
-    let (centre, half) = cube(&shots);
-    let range = |k: usize| (centre[k] - half)..(centre[k] + half);
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{}: the arms and the object at {} instants, t = 0 to {} s (Fig. 6)",
-                    task.name,
-                    shots.len(),
-                    series.t.last().copied().unwrap_or(0.0)
-                ),
-                ("sans-serif", 20),
-            )
-            .margin(10)
-            .build_cartesian_3d(range(0), range(2), range(1))?;
-        chart.with_projection(|mut p| {
-            p.yaw = 0.7;
-            p.pitch = 0.45;
-            p.scale = 0.85;
-            p.into_matrix()
-        });
-        chart
-            .configure_axes()
-            .x_labels(5)
-            .y_labels(5)
-            .z_labels(5)
-            .draw()?;
-        let last = shots.len().saturating_sub(1).max(1) as f64;
-        for (k, (t, arms, outline)) in shots.iter().enumerate() {
-            // Light grey-blue at t = 0 to dark blue at t_f.
-            let shade = 1.0 - k as f64 / last;
-            let colour = RGBColor(
-                (30.0 + 170.0 * shade) as u8,
-                (60.0 + 150.0 * shade) as u8,
-                (140.0 + 100.0 * shade) as u8,
-            );
-            // plotters' vertical axis is its second one; the world's is z.
-            let to3 = |p: &Vector3<f64>| (p.x, p.z, p.y);
-            for points in arms {
-                chart.draw_series(LineSeries::new(
-                    points.iter().map(to3),
-                    colour.stroke_width(3),
-                ))?;
-                chart.draw_series(std::iter::once(Circle::new(
-                    to3(&points[0]),
-                    4,
-                    colour.filled(),
-                )))?;
-                chart.draw_series(std::iter::once(Circle::new(
-                    to3(&points[points.len() - 1]),
-                    3,
-                    RED.mix(0.5 + 0.5 * (1.0 - shade)).filled(),
-                )))?;
-            }
-            chart.draw_series(LineSeries::new(
-                outline.iter().map(to3),
-                BLACK.mix(0.3 + 0.6 * (1.0 - shade)).stroke_width(1),
-            ))?;
-            // The time beside the object's far corner, which moves apart from instant to instant.
-            let label = outline[2] + Vector3::new(0.0, 0.0, 0.03);
-            chart.draw_series(std::iter::once(Text::new(
-                format!("{t:.2} s"),
-                to3(&label),
-                ("sans-serif", 12)
-                    .into_font()
-                    .color(&BLACK.mix(0.4 + 0.6 * (1.0 - shade))),
-            )))?;
-        }
-        root.present()?;
-        Ok(())
-    };
-    draw().map_err(|e| ReportError::Draw {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })
-}
-
-/// One instant of Fig. 6: its time, each arm's polyline (base, joint origins, tool), and the
-/// object's outline.
-type Shot = (f64, Vec<Vec<Vector3<f64>>>, Vec<Vector3<f64>>);
-
-/// The snapshots of `series` as drawn: each arm's polyline and the object's outline (the box's
-/// top and bottom faces, or without a box the polygon of the tool points).
-fn snapshots(task: &Task, series: &Series) -> Result<Vec<Shot>, ReportError> {
-    let mut workspaces = workspaces(task);
-    let object = grasp_from_object(task, series);
-    let mut shots = Vec::new();
-    for (t, q, grasp) in &series.snapshots {
-        let arms: Vec<_> = arm_geometry(task, &mut workspaces, q)?
-            .into_iter()
-            .map(|(points, _)| points)
-            .collect();
-        let outline: Vec<Vector3<f64>> = match &object {
-            Some((grasp_from_object, size)) => {
-                let pose = grasp * grasp_from_object;
-                let (a, b, c) = (size[0] / 2.0, size[1] / 2.0, size[2] / 2.0);
-                // The box's top face, then its bottom face, as closed loops.
-                [c, -c]
-                    .iter()
-                    .flat_map(|&z| {
-                        [(-a, -b), (a, -b), (a, b), (-a, b), (-a, -b)]
-                            .map(|(x, y)| (pose * Point3::new(x, y, z)).coords)
-                    })
-                    .collect()
-            }
-            None => {
-                let mut corners: Vec<_> = arms.iter().map(|p| p[p.len() - 1]).collect();
-                corners.push(corners[0]);
-                corners
-            }
-        };
-        shots.push((*t, arms, outline));
-    }
-    Ok(shots)
-}
-
-/// The centre and half side of a cube around every point of `shots`: equal scales on the three
-/// axes.
-fn cube(shots: &[Shot]) -> (Vec<f64>, f64) {
-    let all = shots
-        .iter()
-        .flat_map(|(_, arms, outline)| arms.iter().flatten().chain(outline.iter()));
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in all {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let half = (0..3).map(|k| hi[k] - lo[k]).fold(0.1f64, f64::max) / 2.0 * 1.05;
-    let centre: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
-    (centre, half)
-}
 
 /// Fig. 7 (eps_p) and the eps_o figure: one curve per run.
 pub(crate) fn error_figures(task: &Task, runs: &[Series], dir: &Path) -> Result<(), ReportError> {
     let curves = |values: fn(&Series) -> &Vec<f64>| -> Vec<Curve<'_>> {
         runs.iter()
-            .map(|s| {
-                let points = s.t.iter().copied().zip(values(s).iter().copied()).collect();
-                (s.label.as_str(), points)
+            .map(|s| Curve {
+                label: &s.label,
+                points: s.t.iter().copied().zip(values(s).iter().copied()).collect(),
             })
             .collect()
     };
-    figure(
-        &dir.join(FIGURES[0]),
-        &format!("{}: relative positioning error eps_p (Fig. 7)", task.name),
-        "eps_p (mm)",
-        true,
-        &curves(|s| &s.eps_p_mm),
-        &[],
-    )?;
-    figure(
-        &dir.join(FIGURES[1]),
-        &format!("{}: relative orientation error eps_o", task.name),
-        "eps_o (deg)",
-        true,
-        &curves(|s| &s.eps_o_deg),
-        &[],
-    )
+    LineFigure {
+        title: format!("{}: relative positioning error eps_p (Fig. 7)", task.name),
+        y_label: "eps_p (mm)",
+        log_y: true,
+        curves: curves(|s| &s.eps_p_mm),
+        levels: Vec::new(),
+    }
+    .write(dir, FIGURES[0])?;
+    LineFigure {
+        title: format!("{}: relative orientation error eps_o", task.name),
+        y_label: "eps_o (deg)",
+        log_y: true,
+        curves: curves(|s| &s.eps_o_deg),
+        levels: Vec::new(),
+    }
+    .write(dir, FIGURES[1])
 }
 
-/// Each arm's smallest singular value along `last`.
+/// Each arm's smallest singular value along `last`, in the arm's colour of the 3D view.
 pub(crate) fn sigma_figure(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
-    let sigma_curves: Vec<Curve<'_>> = task
+    let curves = task
         .arms
         .iter()
         .zip(&last.sigma)
-        .map(|(arm, sigma)| {
-            (
-                arm.name.as_str(),
-                last.t.iter().copied().zip(sigma.iter().copied()).collect(),
-            )
+        .map(|(arm, sigma)| Curve {
+            label: &arm.name,
+            points: last.t.iter().copied().zip(sigma.iter().copied()).collect(),
         })
         .collect();
-    figure(
-        &dir.join(FIGURES[2]),
-        &format!(
+    LineFigure {
+        title: format!(
             "{}: smallest singular value of each arm ({})",
             task.name, last.label
         ),
-        "sigma_min (m)",
-        false,
-        &sigma_curves,
-        &[],
-    )
+        y_label: "sigma_min (m)",
+        log_y: false,
+        curves,
+        levels: Vec::new(),
+    }
+    .write(dir, FIGURES[2])
 }
 
-/// `joints-arm<i>.svg`: each arm's joints along `last`, with their finite limits dashed in the
-/// joint's colour.
+/// Each arm's joints along `last`, with their finite limits dashed in the joint's colour, into
+/// the file [`joint_figure_names`] gives the arm.
 pub(crate) fn joint_figures(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
-    for (i, arm) in task.system.arms().iter().enumerate() {
+    let names = joint_figure_names(task.arms.iter().map(|a| a.name.as_str()));
+    for (i, (arm, file)) in task.system.arms().iter().zip(&names).enumerate() {
         let joint_names: Vec<String> = (1..=arm.model.dof()).map(|j| format!("q{j}")).collect();
-        let curves: Vec<Curve<'_>> = joint_names
+        let curves = joint_names
             .iter()
             .enumerate()
-            .map(|(j, name)| {
-                let points = last
+            .map(|(j, name)| Curve {
+                label: name,
+                points: last
                     .t
                     .iter()
                     .zip(&last.q[i])
                     .map(|(&t, q)| (t, q[j].to_degrees()))
-                    .collect();
-                (name.as_str(), points)
+                    .collect(),
             })
             .collect();
-        let lines: Vec<(String, f64, usize)> = arm
+        let levels = arm
             .model
             .joints()
             .iter()
@@ -362,20 +90,95 @@ pub(crate) fn joint_figures(task: &Task, last: &Series, dir: &Path) -> Result<()
                 [joint.limits.lower, joint.limits.upper]
                     .into_iter()
                     .filter(|x| x.is_finite())
-                    .map(move |x| (format!("q{} limit", j + 1), x.to_degrees(), j))
+                    .map(move |x| Level {
+                        label: format!("q{} limit", j + 1),
+                        y: x.to_degrees(),
+                        curve: j,
+                    })
             })
             .collect();
-        figure(
-            &dir.join(format!("joints-arm{}.svg", i + 1)),
-            &format!(
+        LineFigure {
+            title: format!(
                 "{}: joints of arm {} ({}) with their limits",
                 task.name, arm.name, last.label
             ),
-            "joint angle (deg)",
-            false,
-            &curves,
-            &lines,
-        )?;
+            y_label: "joint angle (deg)",
+            log_y: false,
+            curves,
+            levels,
+        }
+        .write(dir, file)?;
     }
     Ok(())
+}
+
+/// The longest arm name kept in a file name (file systems allow 255 bytes).
+const NAME_IN_FILE: usize = 64;
+
+/// Each arm's joint figure: `joints-<name>.svg`, the name kept to ASCII letters, digits, `-`
+/// and `_` (any other character becomes `_`, at most [`NAME_IN_FILE`] of them), so that it is a
+/// file name on every system and a plain word in a URL. Arms whose kept names are the same
+/// apart from case (one file where case does not count) get their number too:
+/// `joints-<name>.<i>.svg`, `i` from 1 in task order; no kept name has a `.`, so these stay
+/// apart from every other.
+pub(crate) fn joint_figure_names<'a>(arms: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let kept: Vec<String> = arms
+        .into_iter()
+        .map(|name| {
+            name.chars()
+                .map(|c| match c {
+                    'a'..='z' | 'A'..='Z' | '0'..='9' | '-' | '_' => c,
+                    _ => '_',
+                })
+                .take(NAME_IN_FILE)
+                .collect()
+        })
+        .collect();
+    let mut count: HashMap<String, usize> = HashMap::new();
+    for name in &kept {
+        *count.entry(name.to_ascii_lowercase()).or_default() += 1;
+    }
+    kept.iter()
+        .enumerate()
+        .map(|(i, name)| {
+            if count[&name.to_ascii_lowercase()] > 1 {
+                format!("joints-{name}.{}.svg", i + 1)
+            } else {
+                format!("joints-{name}.svg")
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_figures_are_named_by_arm_and_never_share_a_file() {
+        assert_eq!(
+            joint_figure_names(["R1", "slave-2", "left_arm"]),
+            ["joints-R1.svg", "joints-slave-2.svg", "joints-left_arm.svg"]
+        );
+        // `.` and letters beyond ASCII are not kept; `R1` and `r1` are one file where case does
+        // not count.
+        let names = joint_figure_names(["a.b", "a_b", "R1", "r1", "bras-é", "bras-ü", "c"]);
+        assert_eq!(
+            names,
+            [
+                "joints-a_b.1.svg",
+                "joints-a_b.2.svg",
+                "joints-R1.3.svg",
+                "joints-r1.4.svg",
+                "joints-bras-_.5.svg",
+                "joints-bras-_.6.svg",
+                "joints-c.svg",
+            ]
+        );
+        let long = "x".repeat(300);
+        assert_eq!(
+            joint_figure_names([long.as_str()])[0].len(),
+            "joints-.svg".len() + NAME_IN_FILE
+        );
+    }
 }

@@ -3,10 +3,11 @@
 use std::path::Path;
 
 use coop::planner::Mode;
-use coop::report_data::{Series, record};
+use coop::report_data::{Detail, Series, record};
 use coop::task::Task;
 
-use crate::figures::{error_figures, joint_figures, sigma_figure, snapshots_figure};
+use crate::figures::{error_figures, joint_figure_names, joint_figures, sigma_figure};
+use crate::snapshots::snapshots_figure;
 use crate::{FIGURES, REPORT_HTML, ReportError};
 
 /// Plans `task` for every mode and N and writes the figures into `dir`, each also as a PNG with
@@ -61,7 +62,9 @@ pub fn write_report(
 /// and the page.
 fn file_names(task: &Task, png: bool) -> Vec<String> {
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
-    names.extend((1..=task.system.len()).map(|i| format!("joints-arm{i}.svg")));
+    names.extend(joint_figure_names(
+        task.arms.iter().map(|a| a.name.as_str()),
+    ));
     if png {
         let pngs: Vec<String> = names.iter().map(|n| n.replace(".svg", ".png")).collect();
         names.extend(pngs);
@@ -70,19 +73,28 @@ fn file_names(task: &Task, png: bool) -> Vec<String> {
     names
 }
 
-/// Every (mode, N) run of the report, in that order, recorded for the figures.
+/// Every (mode, N) run of the report, in that order, recorded for the figures: the last in full
+/// (the figures of one run show it), the others' error curves only, so that a task of many arms
+/// does not keep every run's joints and animation.
 fn record_runs(task: &Task, steps: &[usize], modes: &[Mode]) -> Result<Vec<Series>, ReportError> {
-    let mut runs = Vec::new();
-    for &mode in modes {
-        for &n in steps {
-            let series = record(task, n, mode).map_err(|source| ReportError::Plan {
-                task: task.name.clone(),
-                mode,
-                steps: n,
-                source,
-            })?;
-            runs.push(series);
-        }
+    let pairs: Vec<(Mode, usize)> = modes
+        .iter()
+        .flat_map(|&mode| steps.iter().map(move |&n| (mode, n)))
+        .collect();
+    let mut runs = Vec::with_capacity(pairs.len());
+    for (k, &(mode, n)) in pairs.iter().enumerate() {
+        let detail = if k + 1 == pairs.len() {
+            Detail::Everything
+        } else {
+            Detail::Errors
+        };
+        let series = record(task, n, mode, detail).map_err(|source| ReportError::Plan {
+            task: task.name.clone(),
+            mode,
+            steps: n,
+            source,
+        })?;
+        runs.push(series);
     }
     Ok(runs)
 }
