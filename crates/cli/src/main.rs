@@ -220,9 +220,15 @@ fn generate_ring(
             .with_context(|| format!("--robot {}: cannot find the file", path.display()))?,
         // Missing from the current directory, the default is still written as the path that
         // names it there: the task then says which robot file it wants.
-        None => std::fs::canonicalize(DEFAULT_RING_ROBOT)
-            .or_else(|_| std::path::absolute(DEFAULT_RING_ROBOT))
-            .with_context(|| format!("cannot resolve the robot file {DEFAULT_RING_ROBOT}"))?,
+        None => std::fs::canonicalize(DEFAULT_RING_ROBOT).or_else(|_| {
+            eprintln!(
+                "note: the default robot {DEFAULT_RING_ROBOT} is not in the current directory \
+                 (the repository's root has it), so the task names a file that is not there: \
+                 give --robot PATH"
+            );
+            std::path::absolute(DEFAULT_RING_ROBOT)
+                .with_context(|| format!("cannot resolve the robot file {DEFAULT_RING_ROBOT}"))
+        })?,
     };
     let dir = std::fs::canonicalize(&out_dir)
         .with_context(|| format!("cannot resolve the directory {}", out_dir.display()))?;

@@ -132,6 +132,32 @@ fn generate_out_of_tasks_writes_a_robot_path_that_resolves() {
     stdout(&plan);
 }
 
+/// Run outside the repository without `--robot`, the default robot is not there: the task is
+/// written, and standard error says so, with the option to give.
+#[test]
+fn generate_away_from_the_default_robot_says_so() {
+    let dir = scratch("generate-ring-away");
+    std::fs::create_dir_all(&dir).unwrap();
+    let output = coop_in(
+        &dir,
+        &["generate", "ring", "--arms", "4", "--out", "x.toml"],
+    );
+    stdout(&output);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("is not in the current directory") && stderr.contains("--robot"),
+        "{stderr}"
+    );
+    // From the repository's root: no note.
+    let here = coop(&["generate", "ring", "--arms", "4"]);
+    stdout(&here);
+    assert!(
+        here.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&here.stderr)
+    );
+}
+
 #[test]
 fn generate_writes_the_file_and_the_robot_path_relative_to_it() {
     let dir = scratch("generate-ring");
