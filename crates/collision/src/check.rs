@@ -9,6 +9,7 @@ use coop_se3::Isometry3;
 
 use crate::body::Attachment;
 use crate::distance::{Scratch, lower_bound, signed_distance};
+use crate::error::CollisionError;
 use crate::report::{Accumulator, CollisionReport};
 use crate::scene::Scene;
 
@@ -30,8 +31,9 @@ enum At {
     Inside,
 }
 
-/// Checks a plan instant by instant ([`Checker::visit`]); allocates nothing after
-/// [`Checker::new`].
+/// Checks a plan instant by instant ([`Checker::visit`]); allocates nothing per instant while
+/// the bodies are clear, and nothing once EPA's buffers have grown to the largest penetration
+/// met.
 #[derive(Debug)]
 pub struct Checker<'s> {
     scene: &'s Scene,
@@ -88,7 +90,21 @@ impl<'s> Checker<'s> {
     /// The plan's next instant: time `t` and every arm's configuration (in the scene's arm
     /// order). The first call checks every pair; each later one the segment from the previous
     /// instant.
-    pub fn visit<Q: AsRef<[f64]>>(&mut self, t: f64, q: &[Q]) {
+    ///
+    /// # Errors
+    ///
+    /// [`CollisionError::Configuration`] when `q` does not hold one vector of each arm's joint
+    /// count (nothing is checked then).
+    pub fn visit<Q: AsRef<[f64]>>(&mut self, t: f64, q: &[Q]) -> Result<(), CollisionError> {
+        let mismatch = (0..self.q_now.len().max(q.len()))
+            .find(|&i| q.get(i).map(|v| v.as_ref().len()) != self.q_now.get(i).map(Vec::len));
+        if let Some(arm) = mismatch {
+            return Err(CollisionError::Configuration {
+                arm,
+                expected: self.q_now.get(arm).map_or(0, Vec::len),
+                given: q.get(arm).map_or(0, |v| v.as_ref().len()),
+            });
+        }
         for (to, from) in self.q_now.iter_mut().zip(q) {
             to.copy_from_slice(from.as_ref());
         }
@@ -107,6 +123,7 @@ impl<'s> Checker<'s> {
         }
         std::mem::swap(&mut self.q_prev, &mut self.q_now);
         self.t_prev = t;
+        Ok(())
     }
 
     /// The results so far.

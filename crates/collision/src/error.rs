@@ -75,4 +75,14 @@ pub enum CollisionError {
         #[source]
         source: coop_kinematics::GeometryError,
     },
+    /// A configuration given to the checker that does not fit the scene's arms.
+    #[error("arm {arm}: {given} joint values given, the arm has {expected} (0: no such arm)")]
+    Configuration {
+        /// The arm's position in the scene.
+        arm: usize,
+        /// Its joints.
+        expected: usize,
+        /// Values given.
+        given: usize,
+    },
 }

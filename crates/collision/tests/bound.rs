@@ -115,8 +115,8 @@ proptest! {
         let arms = vec![SceneArm { name: "R".into(), model: model.clone(), world_from_base: Isometry3::identity() }];
         let scene = Scene::new(arms, &bodies, &[], margin).unwrap();
         let mut checker = Checker::new(&scene);
-        checker.visit(0.0, &[&q0[..]]);
-        checker.visit(1.0, &[&q1[..]]);
+        checker.visit(0.0, &[&q0[..]]).unwrap();
+        checker.visit(1.0, &[&q1[..]]).unwrap();
         let report = checker.report();
         let touching: Vec<_> = report.collisions.iter().filter(|c| c.a == "obstacle:ball" || c.b == "obstacle:ball").collect();
 

@@ -30,7 +30,7 @@ fn clearance(sa: Shape, pa: Isometry3<f64>, sb: Shape, pb: Isometry3<f64>) -> f6
     ];
     let scene = Scene::new(vec![arm], &bodies, &[], 0.0).unwrap();
     let mut checker = Checker::new(&scene);
-    checker.visit(0.0, &[[0.0; 6]]);
+    checker.visit(0.0, &[[0.0; 6]]).unwrap();
     checker.report().min_clearance
 }
 

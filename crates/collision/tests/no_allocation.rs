@@ -83,7 +83,9 @@ fn no_allocation_per_instant() {
     let sweep = |checker: &mut Checker<'_>| {
         for k in 0..=400 {
             let s = k as f64 / 400.0;
-            checker.visit(s, &[[3.0 * s - 1.5, 0.9 * s, 0.2, 0.0, 0.5, 0.0]]);
+            checker
+                .visit(s, &[[3.0 * s - 1.5, 0.9 * s, 0.2, 0.0, 0.5, 0.0]])
+                .unwrap();
         }
     };
     // The first pass warms EPA's buffers up (they grow to the largest polytope met in a

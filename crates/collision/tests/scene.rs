@@ -67,7 +67,7 @@ fn two_arms_on_one_base_collide_at_the_first_instant() {
     let scene = Scene::new(arms, &bodies, &[], 0.0).unwrap();
     let mut checker = Checker::new(&scene);
     let q = [0.1, -0.2, 0.4, 0.0, 0.3, 0.0];
-    checker.visit(0.0, &[q, q]);
+    checker.visit(0.0, &[q, q]).unwrap();
     let report = checker.report();
     let first = &report.collisions[0];
     assert!(
@@ -156,7 +156,9 @@ fn evaluations(gap: f64, n: usize) -> u64 {
     let mut checker = Checker::new(&scene);
     for k in 0..=n {
         let s = k as f64 / n as f64;
-        checker.visit(s, &[[0.0, 0.6 * s - 0.3, 0.0, 0.0, 0.0, 0.0]]);
+        checker
+            .visit(s, &[[0.0, 0.6 * s - 0.3, 0.0, 0.0, 0.0, 0.0]])
+            .unwrap();
     }
     let report = checker.report();
     assert!(report.collisions.is_empty(), "{report:?}");
@@ -180,4 +182,19 @@ fn the_checks_cost_falls_with_the_clearance_not_with_n() {
     // Ten times the instants: about as many queries for the far ball, not ten times.
     let far_fine = evaluations(0.2, 40_000);
     assert!(far_fine < 2 * far, "{far_fine} vs {far}");
+}
+
+#[test]
+fn a_configuration_that_does_not_fit_is_refused_not_a_panic() {
+    let arms = vec![rx90l("R1", Isometry3::identity())];
+    let bodies = links(&arms);
+    let scene = Scene::new(arms, &bodies, &[], 0.0).unwrap();
+    let mut checker = Checker::new(&scene);
+    let error = checker.visit(0.0, &[[0.0; 5]]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "arm 0: 5 joint values given, the arm has 6 (0: no such arm)"
+    );
+    assert!(checker.visit(0.0, &[[0.0; 6], [0.0; 6]]).is_err());
+    assert!(checker.visit(0.0, &[[0.0; 6]]).is_ok());
 }
