@@ -77,10 +77,11 @@ impl Scene {
             let (a, b) = (index(a)?, index(b)?);
             allowed.push((a.min(b), a.max(b)));
         }
+        let chains = Chains::of(bodies, &arms);
         let mut pairs = Vec::new();
         for a in 0..bodies.len() {
             for b in a + 1..bodies.len() {
-                if !allowed.contains(&(a, b)) && !may_touch(bodies, &arms, a, b) {
+                if !allowed.contains(&(a, b)) && !may_touch(bodies, &arms, &chains, a, b) {
                     pairs.push((a, b));
                 }
             }
@@ -116,42 +117,67 @@ fn chain_order(attachment: Attachment, arms: &[SceneArm]) -> Option<(usize, i64)
     }
 }
 
+/// What the rules of [`Scene::new`] read of each arm's chain, gathered once: the orders of its
+/// link and tool bodies (sorted), and of its links alone (base excluded) the first and last.
+struct Chains {
+    orders: Vec<Vec<i64>>,
+    first_link: Vec<Option<i64>>,
+    last_link: Vec<Option<i64>>,
+}
+
+impl Chains {
+    fn of(bodies: &[Body], arms: &[SceneArm]) -> Chains {
+        let mut orders = vec![Vec::new(); arms.len()];
+        let mut first_link = vec![None; arms.len()];
+        let mut last_link = vec![None; arms.len()];
+        for body in bodies {
+            let Some((arm, order)) = chain(body, arms) else {
+                continue;
+            };
+            orders[arm].push(order);
+            if body.role == Role::Link && order >= 0 {
+                first_link[arm] = Some(first_link[arm].map_or(order, |o: i64| o.min(order)));
+                last_link[arm] = Some(last_link[arm].map_or(order, |o: i64| o.max(order)));
+            }
+        }
+        orders.iter_mut().for_each(|o| o.sort_unstable());
+        Chains {
+            orders,
+            first_link,
+            last_link,
+        }
+    }
+}
+
+/// A link or tool body's arm and place in its chain.
+fn chain(body: &Body, arms: &[SceneArm]) -> Option<(usize, i64)> {
+    match body.role {
+        Role::Link | Role::Tool => chain_order(body.attachment, arms),
+        _ => None,
+    }
+}
+
 /// The rules of [`Scene::new`] for one pair (before `allow`).
-fn may_touch(bodies: &[Body], arms: &[SceneArm], a: usize, b: usize) -> bool {
+fn may_touch(bodies: &[Body], arms: &[SceneArm], chains: &Chains, a: usize, b: usize) -> bool {
     let (ba, bb) = (&bodies[a], &bodies[b]);
     if ba.attachment == Attachment::World && bb.attachment == Attachment::World {
         return true;
     }
-    let chain = |body: &Body| match body.role {
-        Role::Link | Role::Tool => chain_order(body.attachment, arms),
-        _ => None,
-    };
     // Adjacent on one chain: no body of the arm strictly between them.
-    if let (Some((arm_a, oa)), Some((arm_b, ob))) = (chain(ba), chain(bb))
+    if let (Some((arm_a, oa)), Some((arm_b, ob))) = (chain(ba, arms), chain(bb, arms))
         && arm_a == arm_b
     {
         let (lo, hi) = (oa.min(ob), oa.max(ob));
-        return !bodies
-            .iter()
-            .filter_map(chain)
-            .any(|(arm, o)| arm == arm_a && lo < o && o < hi);
+        return !chains.orders[arm_a].iter().any(|&o| lo < o && o < hi);
     }
     // The hand that holds the object, the base that stands on the floor.
     for (x, y) in [(ba, bb), (bb, ba)] {
-        let Some((arm, order)) = chain(y) else {
+        let Some((arm, order)) = chain(y, arms) else {
             continue;
         };
-        let links = || {
-            bodies
-                .iter()
-                .filter(|b| b.role == Role::Link)
-                .filter_map(|b| chain_order(b.attachment, arms))
-                .filter(move |&(a, o)| a == arm && o >= 0)
-                .map(|(_, o)| o)
-        };
         let touches = match x.role {
-            Role::Object => y.role == Role::Tool || links().max() == Some(order),
-            Role::Floor => order < 0 || links().min() == Some(order),
+            Role::Object => y.role == Role::Tool || chains.last_link[arm] == Some(order),
+            Role::Floor => order < 0 || chains.first_link[arm] == Some(order),
             _ => false,
         };
         if touches {
