@@ -10,12 +10,13 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use coop::batch;
+use coop::csv::CsvWriter;
 use coop::files::remove_stale_temporaries;
 use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
 use coop::task::Task;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::plan_files::{CsvWriter, write_task_json};
+use crate::plan_files::write_task_json;
 use crate::plan_table::{run_error, runs_table, title};
 use crate::run_json::{DegradedJson, RunJson, RunsJson};
 use crate::stdout::print;
@@ -70,7 +71,8 @@ pub struct PlanArgs {
     force: bool,
     /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
     /// per core; more than the CPUs is capped, with a note). Results are the same, bit for bit,
-    /// and printed in the same order.
+    /// and printed in the same order. With --out, each run's CSV files are written by a thread
+    /// of their own beside it.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
     /// Leave the worker threads to the operating system's scheduler. By default each is pinned
@@ -441,7 +443,7 @@ fn run_one(
             let mut visitor = (CsvWriter::create(dir, task, n, mode)?, progress);
             let result = task.plan_with(Run { steps: n, mode }, &config, &mut visitor);
             if result.is_ok() {
-                visitor.0.commit()?;
+                visitor.0.commit().context("cannot write the CSV files")?;
             } else {
                 visitor.0.discard();
             }

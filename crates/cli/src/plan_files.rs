@@ -1,116 +1,15 @@
-//! The files of `coop plan --out`: the trajectory and error series of each run as CSV, streamed
-//! while it plans, and the resolved task as `task.json` (formats in docs/task-format.md).
+//! The resolved task as `task.json`, the file of `coop plan --out` beside each run's CSV files
+//! (`coop::csv`; formats in docs/task-format.md).
 
-use std::io::{self, Write as _};
+use std::io::Write as _;
 use std::path::Path;
 
-use anyhow::Context as _;
 use coop::files::AtomicFile;
-use coop::planner::{Mode, StepView, StepVisitor};
+use coop::planner::Mode;
 use coop::task::Task;
 use serde::Serialize;
 
 use crate::output::matrix_rows;
-
-/// Streams every instant of a run to `trajectory-<mode>-N<steps>.csv` and
-/// `errors-<mode>-N<steps>.csv`; keeps nothing of the plan in memory.
-pub struct CsvWriter {
-    trajectory: AtomicFile,
-    errors: AtomicFile,
-    names: Vec<String>,
-    /// The q columns of the trajectory file.
-    dof: usize,
-    failure: Option<io::Error>,
-}
-
-impl CsvWriter {
-    /// Creates both files and writes their headers.
-    pub fn create(dir: &Path, task: &Task, n: usize, mode: Mode) -> anyhow::Result<Self> {
-        let names: Vec<String> = task.arms.iter().map(|a| a.name.clone()).collect();
-        let mut trajectory = AtomicFile::create(dir, &format!("trajectory-{mode}-N{n}.csv"))?;
-        let mut errors = AtomicFile::create(dir, &format!("errors-{mode}-N{n}.csv"))?;
-        // One row per arm and instant: as many q columns as the arm with the most joints has,
-        // the cells past an arm's own joints left empty.
-        let dof = task
-            .system
-            .arms()
-            .iter()
-            .map(|a| a.model.dof())
-            .max()
-            .unwrap_or(6);
-        let joints: Vec<String> = (1..=dof).map(|j| format!("q{j}")).collect();
-        let sigmas: Vec<String> = names.iter().map(|a| format!("sigma_min_{a}")).collect();
-        (|| -> io::Result<()> {
-            writeln!(trajectory.writer(), "step,t,arm,{}", joints.join(","))?;
-            writeln!(
-                errors.writer(),
-                "step,t,eps_p_m,eps_o_rad,master_position_error_m,master_orientation_error_rad,{}",
-                sigmas.join(",")
-            )
-        })()
-        .context("cannot write the CSV headers")?;
-        Ok(Self {
-            trajectory,
-            errors,
-            names,
-            dof,
-            failure: None,
-        })
-    }
-
-    fn write(&mut self, s: &StepView<'_>) -> io::Result<()> {
-        // `{:?}` prints the shortest text that reads back to the same f64.
-        for (name, q) in self.names.iter().zip(s.q) {
-            let w = self.trajectory.writer();
-            write!(w, "{},{:?},{name}", s.step, s.t)?;
-            for v in q {
-                write!(w, ",{v:?}")?;
-            }
-            for _ in q.len()..self.dof {
-                write!(w, ",")?;
-            }
-            writeln!(w)?;
-        }
-        let w = self.errors.writer();
-        let m = &s.metrics;
-        write!(
-            w,
-            "{},{:?},{:?},{:?},{:?},{:?}",
-            s.step, s.t, m.eps_p, m.eps_o, m.master_position_error, m.master_orientation_error
-        )?;
-        for sigma in s.sigma_min {
-            write!(w, ",{sigma:?}")?;
-        }
-        writeln!(w)
-    }
-
-    /// Renames both files into place, or removes them if a write failed.
-    pub fn commit(self) -> anyhow::Result<()> {
-        if let Some(error) = self.failure {
-            self.trajectory.discard();
-            self.errors.discard();
-            return Err(error).context("cannot write the CSV files");
-        }
-        self.trajectory.commit()?;
-        Ok(self.errors.commit()?)
-    }
-
-    /// Removes both files (the run failed).
-    pub fn discard(self) {
-        self.trajectory.discard();
-        self.errors.discard();
-    }
-}
-
-impl StepVisitor for CsvWriter {
-    fn visit(&mut self, step: &StepView<'_>) {
-        if self.failure.is_none()
-            && let Err(error) = self.write(step)
-        {
-            self.failure = Some(error);
-        }
-    }
-}
 
 type Matrix = [[f64; 4]; 4];
 

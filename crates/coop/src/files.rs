@@ -7,6 +7,11 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Bytes an [`AtomicFile`] gathers before each write to the system: a CSV file of
+/// `coop plan --out` at N = 10^5 is tens of megabytes, and std's 8 KiB buffer made that
+/// thousands of system calls.
+const WRITE_BUFFER: usize = 1 << 16;
+
 /// A result file that could not be written.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -86,7 +91,7 @@ impl AtomicFile {
         Ok(Self {
             path,
             temporary,
-            writer: BufWriter::new(file),
+            writer: BufWriter::with_capacity(WRITE_BUFFER, file),
         })
     }
 

@@ -11,11 +11,13 @@ pub use coop_metrics as metrics;
 pub use coop_planner as planner;
 
 pub mod batch;
+pub mod csv;
 pub mod files;
 pub mod generate;
 pub mod layout;
 pub mod report_data;
 pub mod run;
+mod shortest;
 pub mod task;
 
 pub use run::TaskRun;
