@@ -4,7 +4,8 @@
 //! each, taken in rounds over the rows), prints a table (N, mode, time per plan, time per
 //! arm-step, max eps_p, Newton's iterations per instant), the same for the ring tasks of
 //! `coop generate ring` (M = 2 to 64 arms), the spread of the time per arm-step over N and over
-//! M, the open loop's fixed part against the conditioning tolerance, and a 2-thread batch
+//! M, the command's own path against the bare plan (`coop plan`'s limit check and `--out` CSV
+//! writer), the open loop's fixed part against the conditioning tolerance, and a 2-thread batch
 //! against a serial one; writes them into `docs/performance.md` between
 //! the lines `<!-- sweep:begin -->` and `<!-- sweep:end -->` (appended with a heading if absent)
 //! and draws `docs/sweep-eps-p.svg` and `docs/sweep-time.svg` (log-log).
@@ -17,13 +18,15 @@
 //! reference figures.
 //!
 //! The modules, each of one concern: `config` (what is measured), `timing` (rounds, windows,
-//! medians), `batch` and `tolerance` (their measurements), `tables` (the Markdown of the
+//! medians), `cli`, `batch` and `tolerance` (their measurements), `tables` (the Markdown of the
 //! section), `markdown` (splicing it into the file), `plot` (the SVGs), `date`.
 
 // The modules sit in `sweep/` beside this file: as `src/bin/*.rs` they would each be taken
 // for a binary of their own.
 #[path = "sweep/batch.rs"]
 mod batch;
+#[path = "sweep/cli.rs"]
+mod cli;
 #[path = "sweep/config.rs"]
 mod config;
 #[path = "sweep/date.rs"]
@@ -214,6 +217,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let rows = paper_rows(&task)?;
     let table = tables::table(&rows, arms);
     println!("{table}");
+    let cli_table = cli::table(&task)?;
+    println!("{cli_table}");
 
     let ring_rows = ring_rows()?;
     let tolerance_table = tolerance::table(&task)?;
@@ -228,6 +233,7 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let parts = Parts {
         table: &table,
+        cli_table: &cli_table,
         arms,
         ring_table: &ring_table,
         spread_line: &spread,

@@ -43,3 +43,11 @@ pub const BATCH_PLANS: usize = 16;
 pub const BATCH_THREADS: usize = 2;
 /// Repetitions of the batch (its serial run is timed twice per repetition).
 pub const BATCH_REPETITIONS: usize = 15;
+
+/// The command's path (`cli::table`): its step counts (the paper example's smallest N of the
+/// spread and the largest), modes (the cheapest step and the dearest but RK4) and repetitions.
+pub const CLI_STEPS: [usize; 2] = [1000, paper::SWEEP_LARGEST];
+/// See [`CLI_STEPS`].
+pub const CLI_MODES: [Mode; 2] = [Mode::OpenLoop, Mode::Newton];
+/// See [`CLI_STEPS`].
+pub const CLI_REPETITIONS: usize = 5;

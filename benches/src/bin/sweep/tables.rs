@@ -178,6 +178,8 @@ pub fn spread_line(rows: &[Row], arms: usize, ring_rows: &[RingRow]) -> String {
 pub struct Parts<'a> {
     /// The step-count table ([`table`]).
     pub table: &'a str,
+    /// The command's path (`cli::table`).
+    pub cli_table: &'a str,
     /// Arms of the paper example.
     pub arms: usize,
     /// The arm-count table ([`ring_table`]).
@@ -194,6 +196,7 @@ pub struct Parts<'a> {
 pub fn section(parts: &Parts<'_>) -> String {
     let Parts {
         table,
+        cli_table,
         arms,
         ring_table,
         spread_line,
@@ -229,6 +232,7 @@ pub fn section(parts: &Parts<'_>) -> String {
          \n\
          (eps_p below {EPS_FLOOR:e} m is drawn at {EPS_FLOOR:e}.)\n\
          \n\
+         {cli_table}\n\
          Arm count: the ring tasks of `coop generate ring --arms M` (M RX-90L around a round table\n\
          carrying a disc, motion on the disc's centre), N = {RING_STEPS}, the median of\n\
          {RING_REPETITIONS} repetitions after one untimed plan, in rounds and windows as above;\n\
@@ -276,6 +280,7 @@ mod tests {
     fn the_section_holds_every_part_and_no_marker() {
         let parts = Parts {
             table: "TABLE\n",
+            cli_table: "CLI\n",
             arms: 3,
             ring_table: "RING\n",
             spread_line: "SPREAD",
@@ -283,7 +288,15 @@ mod tests {
             batch_line: "BATCH",
         };
         let text = section(&parts);
-        for part in ["TABLE", "RING", "SPREAD", "TOLERANCE", "BATCH", COMMAND] {
+        for part in [
+            "TABLE",
+            "CLI",
+            "RING",
+            "SPREAD",
+            "TOLERANCE",
+            "BATCH",
+            COMMAND,
+        ] {
             assert!(text.contains(part), "{part}");
         }
         assert!(text.ends_with("BATCH\n"));
