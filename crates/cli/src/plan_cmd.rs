@@ -42,7 +42,8 @@ pub struct PlanArgs {
     #[arg(long)]
     fastest: bool,
     /// Instead of --steps: for each mode, find the smallest N whose largest eps_p is at most
-    /// this (m), report it, and run that N.
+    /// this (m) and whose steps move no joint by more than the task's `max_joint_step`
+    /// ([planner], default 2 degrees), report it, and run that N.
     #[arg(long, value_name = "METRES", conflicts_with = "steps")]
     target_eps_p: Option<f64>,
     /// Make another arm the master: its name, or its position in [[arms]] from 0; `auto` picks
@@ -172,16 +173,18 @@ fn target_list(task: &Task, modes: &[Mode], target: f64) -> anyhow::Result<Vec<(
         bail!("--target-eps-p: give a positive number of metres, got {target}");
     }
     let mut list = Vec::with_capacity(modes.len());
+    let max_joint_step = task.config.max_joint_step;
     for &mode in modes {
-        let (n, summary) =
+        let found =
             coop::planner::smallest_steps_for_eps_p(&task.problem(), mode, &task.config, target)
                 .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
         eprintln!(
-            "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
-             ({:.3e} m)",
-            summary.metrics.eps_p.max
+            "{mode}: N = {} is the smallest number of steps with max eps_p <= {target:e} m \
+             ({:.3e} m) and every joint step at most max_joint_step = {max_joint_step:.4} \
+             (largest {:.4})",
+            found.steps, found.summary.metrics.eps_p.max, found.largest_joint_step
         );
-        list.push((n, mode));
+        list.push((found.steps, mode));
     }
     Ok(list)
 }

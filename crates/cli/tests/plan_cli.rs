@@ -559,6 +559,81 @@ fn the_same_task_gives_the_same_bytes_on_every_run() {
     assert_eq!(compared, 5);
 }
 
+/// The largest `|q_j(k+1) - q_j(k)|` of any joint of any arm in a trajectory CSV of `--out`.
+fn largest_joint_step(trajectory: &Path) -> f64 {
+    let text = std::fs::read_to_string(trajectory).unwrap();
+    let mut last: std::collections::HashMap<String, Vec<f64>> = Default::default();
+    let mut largest = 0.0f64;
+    for line in text.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let q: Vec<f64> = cells[3..]
+            .iter()
+            .filter(|c| !c.is_empty())
+            .map(|c| c.parse().unwrap())
+            .collect();
+        if let Some(before) = last.get(cells[2]) {
+            for (a, b) in before.iter().zip(&q) {
+                largest = largest.max((b - a).abs());
+            }
+        }
+        last.insert(cells[2].to_owned(), q);
+    }
+    largest
+}
+
+#[test]
+fn target_eps_p_keeps_the_joint_path_sampled_in_newton_mode() {
+    // Issue 20, item 9: Newton meets 1e-4 m at N = 1 (two instants); the N search has a floor,
+    // every joint step at most `max_joint_step` (2 degrees by default), checked here on the
+    // trajectory the run writes, and one step fewer breaks the target or the floor.
+    let floor = coop::planner::PlannerConfig::default().max_joint_step;
+    let dir = scratch("target-newton");
+    let dir_text = dir.to_str().unwrap();
+    let output = coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--target-eps-p",
+        "1e-4",
+        "--mode",
+        "newton",
+        "--json",
+        "--out",
+        dir_text,
+        "--force",
+    ]);
+    let stderr = String::from_utf8(output.stderr.clone()).unwrap();
+    let run = json(&output)["runs"][0].clone();
+    let n = run["steps"].as_u64().unwrap();
+    assert!(n > 1, "{stderr}");
+    assert!(run["eps_p_max_m"].as_f64().unwrap() <= 1e-4, "{run}");
+    let largest = largest_joint_step(&dir.join(format!("trajectory-newton-N{n}.csv")));
+    assert!(largest <= floor, "N = {n}: a joint step of {largest} rad");
+    assert!(
+        stderr.contains(&format!("newton: N = {n} is the smallest number of steps")),
+        "{stderr}"
+    );
+    let fewer = (n - 1).to_string();
+    let output = coop(&[
+        "plan",
+        "tasks/paper-rx90l.toml",
+        "--steps",
+        &fewer,
+        "--mode",
+        "newton",
+        "--json",
+        "--out",
+        dir_text,
+        "--force",
+    ]);
+    let eps_p = json(&output)["runs"][0]["eps_p_max_m"].as_f64().unwrap();
+    let fewer_largest = largest_joint_step(&dir.join(format!("trajectory-newton-N{fewer}.csv")));
+    assert!(
+        eps_p > 1e-4 || fewer_largest > floor,
+        "N - 1 = {fewer} meets both"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn target_eps_p_finds_and_reports_the_smallest_n_per_mode() {
     let output = coop(&[
@@ -588,7 +663,7 @@ fn target_eps_p_finds_and_reports_the_smallest_n_per_mode() {
             stderr.contains(&format!("{mode}: N = {n} is the smallest number of steps")),
             "{stderr}"
         );
-        // one step fewer misses the target.
+        // One step fewer misses the target (the joint-step floor is not what holds these).
         let fewer = (n - 1).to_string();
         let runs = json(&coop(&[
             "plan",

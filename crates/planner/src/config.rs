@@ -85,6 +85,13 @@ pub struct PlannerConfig {
     /// Singularity robustness ([`Damping`]); `None` (the default, the paper's behaviour): an arm
     /// whose `sigma_min` falls below `min_sigma` stops the plan with [`PlanError::Singular`].
     pub damping: Option<Damping>,
+    /// The N search ([`crate::smallest_steps_for_eps_p`]) only: the largest increment
+    /// `|q_j(k+1) - q_j(k)|` of any joint of any arm in one step that the N it picks may have
+    /// (rad; m for a prismatic joint), so that the plan samples the joint path, not only the
+    /// pose errors: Newton meets any eps_p target at N = 1, a plan of two instants. The default,
+    /// 2 degrees, is the sampling of the paper's own coarsest plan (its example at N = 40 moves
+    /// a joint by at most 1.98 degrees per step). The plan itself does not read it.
+    pub max_joint_step: f64,
 }
 
 impl Default for PlannerConfig {
@@ -102,6 +109,7 @@ impl Default for PlannerConfig {
             time_scaling: TimeScaling::Linear,
             null_space_gain: 10.0,
             damping: None,
+            max_joint_step: 2f64.to_radians(),
         }
     }
 }

@@ -56,18 +56,24 @@ pub enum PlanError {
         /// The target given (m).
         target: f64,
     },
-    /// No N up to [`crate::MAX_STEPS`] keeps eps_p at or below the target.
+    /// No N up to [`crate::MAX_STEPS`] keeps eps_p at or below the target with every joint step
+    /// at most `max_joint_step` ([`crate::smallest_steps_for_eps_p`]).
     #[error(
-        "eps_p target {target:e} m not met by N = {steps} (the limit): eps_p max there is \
-         {eps_p_max:.3e} m"
+        "eps_p target {target:e} m with joint steps of at most {max_joint_step:e} not met by N = \
+         {steps} (the limit): eps_p max there is {eps_p_max:.3e} m, the largest joint step \
+         {largest_joint_step:.3e}"
     )]
     EpsPTargetNotMet {
         /// The target (m).
         target: f64,
+        /// The largest joint step allowed, `PlannerConfig::max_joint_step` (rad, or m).
+        max_joint_step: f64,
         /// The largest N tried, [`crate::MAX_STEPS`].
         steps: usize,
         /// The largest eps_p of that plan (m).
         eps_p_max: f64,
+        /// The largest joint step of that plan (rad, or m).
+        largest_joint_step: f64,
     },
     /// An arm has fewer than 6 joints (it cannot follow the 6 constrained directions of a
     /// rigid grasp) or more than [`MAX_JOINTS`].

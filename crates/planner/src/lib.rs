@@ -22,10 +22,10 @@
 //! Beyond the paper: [`TimeScaling`] profiles for `tau(t)`, a joint-limit check of the
 //! time-parameterised plan and the fastest `t_f` under the limits ([`LimitCheck`]), periodic
 //! re-initialisation by IK (`PlannerConfig::reinit_every`), the smallest N for an eps_p target
-//! ([`smallest_steps_for_eps_p`]), redundant arms (least-norm rates with a null-space term away
-//! from the joint limits, `PlannerConfig::null_space_gain`), singularity robustness (damped
-//! least squares with the motion slowed for all arms together, [`Damping`]), and the per-arm
-//! step on its own ([`ArmStepper`]).
+//! with the joint path sampled ([`smallest_steps_for_eps_p`]), redundant arms (least-norm rates
+//! with a null-space term away from the joint limits, `PlannerConfig::null_space_gain`),
+//! singularity robustness (damped least squares with the motion slowed for all arms together,
+//! [`Damping`]), and the per-arm step on its own ([`ArmStepper`]).
 //!
 //! The planner streams: [`plan`] calls a [`StepVisitor`] once per instant with a view of the
 //! state, so N = 10^6 needs no memory for the path; [`PlanCollector`] is the visitor that keeps it.
@@ -91,7 +91,7 @@ pub use limits::{JointUse, LimitCheck, LimitKind, Violation};
 pub use mode::Mode;
 pub use plan::plan;
 pub use problem::{Motion, Problem};
-pub use search::smallest_steps_for_eps_p;
+pub use search::{SmallestSteps, smallest_steps_for_eps_p};
 pub use summary::{DegradedStep, RunSummary};
 pub use timing::{TRAPEZOIDAL_BLEND, TimeScaling};
 pub use visit::{Plan, PlanCollector, PlanStep, StepView, StepVisitor};

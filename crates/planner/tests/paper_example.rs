@@ -150,55 +150,6 @@ fn periodic_reinitialisation_restarts_the_open_loop_drift() {
 }
 
 #[test]
-fn the_smallest_n_for_an_eps_p_target_meets_it_and_one_less_does_not() {
-    // Issue 4, point 6.
-    let (system, motion) = paper_system();
-    let branch = "right-up-noflip".parse().unwrap();
-    let initial = vec![InitialConfiguration::Branch(branch); 3];
-    for (mode, target) in [
-        (Mode::OpenLoop, 1e-3),
-        (Mode::OpenLoopRk2, 1e-6),
-        (Mode::ClosedLoop, 1e-5),
-    ] {
-        let problem = Problem {
-            system: &system,
-            motion: &motion,
-            initial: &initial,
-        };
-        let (n, summary) = coop_planner::smallest_steps_for_eps_p(
-            &problem,
-            mode,
-            &PlannerConfig::default(),
-            target,
-        )
-        .unwrap();
-        assert!(summary.metrics.eps_p.max <= target, "{mode}: N = {n}");
-        assert_eq!(
-            summary,
-            run(mode, n),
-            "{mode}: the summary is that of the N returned"
-        );
-        assert!(
-            run(mode, n - 1).metrics.eps_p.max > target,
-            "{mode}: N - 1 = {}",
-            n - 1
-        );
-    }
-    let config = PlannerConfig::default();
-    let problem = Problem {
-        system: &system,
-        motion: &motion,
-        initial: &initial,
-    };
-    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
-        assert!(matches!(
-            coop_planner::smallest_steps_for_eps_p(&problem, Mode::OpenLoop, &config, bad),
-            Err(coop_planner::PlanError::InvalidEpsPTarget { .. })
-        ));
-    }
-}
-
-#[test]
 fn speeds_scale_as_one_over_t_f_and_the_fastest_t_f_meets_the_limit() {
     // Issue 4, points 1-2: the joint path is the same for every t_f, so one plan gives the
     // smallest t_f for each profile; a plan there has its binding joint at the limit.

@@ -49,6 +49,7 @@ pub(super) struct PlannerSection {
     pub(super) damping_onset: Option<f64>,
     pub(super) damping_max: Option<f64>,
     pub(super) damping_min_scale: Option<f64>,
+    pub(super) max_joint_step: Option<f64>,
 }
 
 #[derive(Deserialize)]

@@ -58,6 +58,9 @@ pub(super) fn planner_settings(
     if let Some(check) = planner.check_joint_limits {
         settings.check_joint_limits = check;
     }
+    if let Some(v) = positive("planner.max_joint_step", planner.max_joint_step, false)? {
+        settings.max_joint_step = v;
+    }
     Ok(settings)
 }
 
