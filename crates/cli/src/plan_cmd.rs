@@ -47,7 +47,9 @@ pub struct PlanArgs {
     #[arg(long, value_name = "METRES", conflicts_with = "steps")]
     target_eps_p: Option<f64>,
     /// Make another arm the master: its name, or its position in [[arms]] from 0; `auto` picks
-    /// the one with the smallest open-loop drift and says by how much they differ.
+    /// the one with the smallest open-loop drift and says by how much they differ, comparing
+    /// open-loop plans at the largest N of the runs (of --steps, else of the task's steps; with
+    /// --target-eps-p, which finds N after the master is chosen, the task's).
     #[arg(long, value_name = "NAME|INDEX")]
     master: Option<String>,
     /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and task.json here
@@ -86,8 +88,7 @@ pub struct PlanArgs {
 /// Runs `coop plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     check_options(args)?;
-    let task = planned_task(args)?;
-    let steps = requested_steps(args, &task)?;
+    let (task, steps) = planned_task(args)?;
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
     let list = run_list(&task, &steps, &modes, args.target_eps_p)?;
     if let Some(dir) = &args.out {
@@ -111,14 +112,19 @@ fn check_options(args: &PlanArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The task file with --profile and --master applied.
-fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
+/// The task file with --profile and --master applied, and the N of its runs
+/// ([`requested_steps`]).
+fn planned_task(args: &PlanArgs) -> anyhow::Result<(Task, Vec<usize>)> {
     let mut task = crate::task_arg::load(&args.task)?;
     if let Some(profile) = args.profile {
         task.config.time_scaling = profile;
     }
+    let steps = requested_steps(args, &task)?;
     if args.master.as_deref() == Some("auto") {
-        task = auto_master(task)?;
+        // The largest N being run (--target-eps-p finds its N later, with the master chosen
+        // here: the task's steps stand in).
+        let n = steps.iter().copied().max().unwrap_or(400);
+        task = auto_master(task, n)?;
     } else if let Some(master) = &args.master {
         let Some(index) = task.arm_index(master) else {
             let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
@@ -130,7 +136,7 @@ fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
         };
         task = task.with_master(index)?;
     }
-    Ok(task)
+    Ok((task, steps))
 }
 
 /// The N of --steps, each checked, or the task's.
@@ -286,13 +292,12 @@ fn print_runs(json: bool, task: &Task, runs: Vec<RunJson>) -> anyhow::Result<()>
     }
 }
 
-/// `--master auto`: the master with the smallest open-loop eps_p at the task's largest N, with a
-/// report of every candidate on standard error. In coop each arm's open-loop differential is the
+/// `--master auto`: the master with the smallest open-loop eps_p at `n` steps (the largest N
+/// being run), with a report of every candidate on standard error. In coop each arm's open-loop differential is the
 /// exact twist of its own desired segment (eq. 18 on `log(G_k^-1 G_k+1)`), so the master only
 /// names the frame the motion is written in and the candidates differ at rounding level; the
 /// report says so when it is the case.
-fn auto_master(task: Task) -> anyhow::Result<Task> {
-    let n = task.steps.iter().copied().max().unwrap_or(400);
+fn auto_master(task: Task, n: usize) -> anyhow::Result<Task> {
     let mut drifts = Vec::with_capacity(task.arms.len());
     for index in 0..task.arms.len() {
         let candidate = task.with_master(index)?;

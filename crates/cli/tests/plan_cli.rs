@@ -768,8 +768,49 @@ fn fastest_puts_the_binding_joint_at_its_speed_limit_for_every_profile() {
 #[test]
 fn master_auto_reports_every_candidate_and_keeps_the_master_when_they_tie() {
     // Every arm's open-loop differential is the exact twist of its own segment, so the drift
-    // does not depend on the master beyond rounding: auto reports that and keeps R1.
-    let output = coop(&[
+    // does not depend on the master beyond rounding: auto reports that and keeps R1. The
+    // candidates are compared at the N being run (issue 20, item 9), the largest of several,
+    // so each figure reported is that run's open-loop eps_p.
+    for (steps, largest) in [("400", "400"), ("40,400", "400"), ("40", "40")] {
+        let output = coop(&[
+            "plan",
+            "tasks/paper-rx90l.toml",
+            "--master",
+            "auto",
+            "--steps",
+            steps,
+            "--mode",
+            "open-loop",
+            "--json",
+        ]);
+        let stderr = String::from_utf8(output.stderr.clone()).unwrap();
+        assert!(
+            stderr.contains(&format!(
+                "open-loop max eps_p at N = {largest} with each master"
+            )),
+            "{stderr}"
+        );
+        let value = json(&output);
+        let run = value["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["steps"].as_u64().unwrap().to_string() == largest)
+            .unwrap()
+            .clone();
+        let eps_p = run["eps_p_max_m"].as_f64().unwrap();
+        for arm in ["R1", "R2", "R3"] {
+            assert!(
+                stderr.contains(&format!(" {arm} {eps_p:.6e} m;")),
+                "{steps}: {stderr}"
+            );
+        }
+        assert!(
+            stderr.contains("the master only names the frame; keeping R1"),
+            "{stderr}"
+        );
+    }
+    let out = stdout(&coop(&[
         "plan",
         "tasks/paper-rx90l.toml",
         "--master",
@@ -778,18 +819,6 @@ fn master_auto_reports_every_candidate_and_keeps_the_master_when_they_tie() {
         "40",
         "--mode",
         "open-loop",
-    ]);
-    let out = stdout(&output);
-    let stderr = String::from_utf8(output.stderr).unwrap();
+    ]));
     assert!(out.contains("(master R1)"), "{out}");
-    for arm in ["R1", "R2", "R3"] {
-        assert!(
-            stderr.contains(&format!(" {arm} 2.564180e-4 m;")),
-            "{stderr}"
-        );
-    }
-    assert!(
-        stderr.contains("the master only names the frame; keeping R1"),
-        "{stderr}"
-    );
 }
