@@ -10,13 +10,14 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use coop::batch;
+use coop::csv::CsvWriter;
 use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
 use coop::task::Task;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::interrupt;
 use crate::out_dir::{self, stop_if_interrupted};
-use crate::plan_files::{CsvWriter, write_task_json};
+use crate::plan_files::write_task_json;
 use crate::plan_table::{run_error, runs_table, title};
 use crate::run_json::{DegradedJson, RunJson, RunsJson};
 use crate::stdout::print;
@@ -42,11 +43,14 @@ pub struct PlanArgs {
     #[arg(long)]
     fastest: bool,
     /// Instead of --steps: for each mode, find the smallest N whose largest eps_p is at most
-    /// this (m), report it, and run that N.
+    /// this (m) and whose steps move no joint by more than the task's `max_joint_step`
+    /// ([planner], default 2 degrees), report it, and run that N.
     #[arg(long, value_name = "METRES", conflicts_with = "steps")]
     target_eps_p: Option<f64>,
     /// Make another arm the master: its name, or its position in [[arms]] from 0; `auto` picks
-    /// the one with the smallest open-loop drift and says by how much they differ.
+    /// the one with the smallest open-loop drift and says by how much they differ, comparing
+    /// open-loop plans at the largest N of the runs (of --steps, else of the task's steps; with
+    /// --target-eps-p, which finds N after the master is chosen, the task's).
     #[arg(long, value_name = "NAME|INDEX")]
     master: Option<String>,
     /// Write trajectory-<mode>-N<steps>.csv, errors-<mode>-N<steps>.csv and, once every run is
@@ -73,7 +77,8 @@ pub struct PlanArgs {
     force: bool,
     /// Run the (N, mode) runs on this many threads (default: rayon's, RAYON_NUM_THREADS or one
     /// per core; more than the CPUs is capped, with a note). Results are the same, bit for bit,
-    /// and printed in the same order.
+    /// and printed in the same order. With --out, each run's CSV files are written by a thread
+    /// of their own beside it.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
     /// Leave the worker threads to the operating system's scheduler. By default each is pinned
@@ -90,8 +95,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         // Before anything runs: from here a signal is handled, not the system's default.
         interrupt::install()?;
     }
-    let task = planned_task(args)?;
-    let steps = requested_steps(args, &task)?;
+    let (task, steps) = planned_task(args)?;
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
     let list = run_list(&task, &steps, &modes, args.target_eps_p)?;
     if let Some(dir) = &args.out {
@@ -115,14 +119,19 @@ fn check_options(args: &PlanArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The task file with --profile and --master applied.
-fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
+/// The task file with --profile and --master applied, and the N of its runs
+/// ([`requested_steps`]).
+fn planned_task(args: &PlanArgs) -> anyhow::Result<(Task, Vec<usize>)> {
     let mut task = crate::task_arg::load(&args.task)?;
     if let Some(profile) = args.profile {
         task.config.time_scaling = profile;
     }
+    let steps = requested_steps(args, &task)?;
     if args.master.as_deref() == Some("auto") {
-        task = auto_master(task)?;
+        // The largest N being run (--target-eps-p finds its N later, with the master chosen
+        // here: the task's steps stand in).
+        let n = steps.iter().copied().max().unwrap_or(400);
+        task = auto_master(task, n)?;
     } else if let Some(master) = &args.master {
         let Some(index) = task.arm_index(master) else {
             let names: Vec<&str> = task.arms.iter().map(|a| a.name.as_str()).collect();
@@ -134,7 +143,7 @@ fn planned_task(args: &PlanArgs) -> anyhow::Result<Task> {
         };
         task = task.with_master(index)?;
     }
-    Ok(task)
+    Ok((task, steps))
 }
 
 /// The N of --steps, each checked, or the task's.
@@ -177,16 +186,18 @@ fn target_list(task: &Task, modes: &[Mode], target: f64) -> anyhow::Result<Vec<(
         bail!("--target-eps-p: give a positive number of metres, got {target}");
     }
     let mut list = Vec::with_capacity(modes.len());
+    let max_joint_step = task.config.max_joint_step;
     for &mode in modes {
-        let (n, summary) =
+        let found =
             coop::planner::smallest_steps_for_eps_p(&task.problem(), mode, &task.config, target)
                 .with_context(|| format!("--target-eps-p {target:e}, {mode}"))?;
         eprintln!(
-            "{mode}: N = {n} is the smallest number of steps with max eps_p <= {target:e} m \
-             ({:.3e} m)",
-            summary.metrics.eps_p.max
+            "{mode}: N = {} is the smallest number of steps with max eps_p <= {target:e} m \
+             ({:.3e} m) and every joint step at most max_joint_step = {max_joint_step:.4} \
+             (largest {:.4})",
+            found.steps, found.summary.metrics.eps_p.max, found.largest_joint_step
         );
-        list.push((n, mode));
+        list.push((found.steps, mode));
     }
     Ok(list)
 }
@@ -270,13 +281,12 @@ fn print_runs(json: bool, fastest: bool, task: &Task, runs: Vec<RunJson>) -> any
     }
 }
 
-/// `--master auto`: the master with the smallest open-loop eps_p at the task's largest N, with a
-/// report of every candidate on standard error. In coop each arm's open-loop differential is the
+/// `--master auto`: the master with the smallest open-loop eps_p at `n` steps (the largest N
+/// being run), with a report of every candidate on standard error. In coop each arm's open-loop differential is the
 /// exact twist of its own desired segment (eq. 18 on `log(G_k^-1 G_k+1)`), so the master only
 /// names the frame the motion is written in and the candidates differ at rounding level; the
 /// report says so when it is the case.
-fn auto_master(task: Task) -> anyhow::Result<Task> {
-    let n = task.steps.iter().copied().max().unwrap_or(400);
+fn auto_master(task: Task, n: usize) -> anyhow::Result<Task> {
     let mut drifts = Vec::with_capacity(task.arms.len());
     for index in 0..task.arms.len() {
         let candidate = task.with_master(index)?;
@@ -436,7 +446,7 @@ fn run_one(
             let result = task.plan_with(Run { steps: n, mode }, &config, &mut visitor);
             // A failed or interrupted run leaves no file, not even a temporary one.
             if result.is_ok() {
-                visitor.0.commit()?;
+                visitor.0.commit().context("cannot write the CSV files")?;
             } else {
                 visitor.0.discard();
             }
