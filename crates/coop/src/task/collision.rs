@@ -41,35 +41,16 @@ pub(super) struct CollisionInput<'a> {
     pub base_dir: &'a Path,
 }
 
-/// The collision setup, or `None` when the task has no check: `[collision] check = false`, or
-/// neither a `[collision]` section, `[[obstacles]]` nor `tool_geometry`, and robot files whose
-/// geometry is missing, unreadable or made of meshes (which are read only when asked for).
+/// The collision setup, or `None` when the task has no check ([`wanted`]).
 pub(super) fn resolve_collision(
     input: &CollisionInput<'_>,
     system: &CooperativeSystem,
     task_arms: &[TaskArm],
 ) -> Result<Option<CollisionSetup>, Kind> {
-    let section = input.section;
-    if section.and_then(|s| s.check) == Some(false) {
+    if !wanted(input, system) {
         return Ok(None);
     }
-    let asked = section.is_some()
-        || !input.obstacles.is_empty()
-        || input.arms.iter().any(|a| a.tool_geometry.is_some());
-    let primitive_geometry = system.arms().iter().all(|a| {
-        a.model.collision_geometry().is_ok_and(|g| {
-            g.iter()
-                .flat_map(|l| &l.parts)
-                .all(|(_, s)| !matches!(s, GeometryShape::Mesh { .. }))
-        })
-    }) && system
-        .arms()
-        .iter()
-        .any(|a| a.model.collision_geometry().is_ok_and(|g| !g.is_empty()));
-    if !(asked || primitive_geometry) {
-        return Ok(None);
-    }
-    let section = section.cloned().unwrap_or_default();
+    let section = input.section.cloned().unwrap_or_default();
     let margin = match section.margin {
         Some(m) if finite("collision.margin", None, m)? < 0.0 => {
             return Err(field_error(
@@ -95,7 +76,53 @@ pub(super) fn resolve_collision(
         section.package_paths.as_deref().unwrap_or(&[]),
         input.base_dir,
     );
-    let mut arm_bodies = Vec::new();
+    Ok(Some(CollisionSetup {
+        margin,
+        floor,
+        allow,
+        arm_bodies: arm_bodies(input, system, task_arms, &package_paths)?,
+        obstacles: obstacles(input)?,
+        object: object_shape(input)?,
+    }))
+}
+
+/// Whether the task has a check: not with `[collision] check = false`; yes with a
+/// `[collision]` section, `[[obstacles]]` or a `tool_geometry`; else only when every arm's robot
+/// file gives readable collision geometry without meshes (which are read only when asked for)
+/// and one gives some.
+fn wanted(input: &CollisionInput<'_>, system: &CooperativeSystem) -> bool {
+    if input.section.and_then(|s| s.check) == Some(false) {
+        return false;
+    }
+    let asked = input.section.is_some()
+        || !input.obstacles.is_empty()
+        || input.arms.iter().any(|a| a.tool_geometry.is_some());
+    fn geometry(a: &coop_grasp::CooperativeArm) -> Option<&[coop_kinematics::LinkGeometry]> {
+        a.model.collision_geometry().ok()
+    }
+    let primitive = system.arms().iter().all(|a| {
+        geometry(a).is_some_and(|g| {
+            g.iter()
+                .flat_map(|l| &l.parts)
+                .all(|(_, s)| !matches!(s, GeometryShape::Mesh { .. }))
+        })
+    });
+    let some = system
+        .arms()
+        .iter()
+        .any(|a| geometry(a).is_some_and(|g| !g.is_empty()));
+    asked || (primitive && some)
+}
+
+/// Every arm's link bodies (its robot file's geometry, meshes found through `package_paths`)
+/// and its `tool_geometry`.
+fn arm_bodies(
+    input: &CollisionInput<'_>,
+    system: &CooperativeSystem,
+    task_arms: &[TaskArm],
+    package_paths: &[PathBuf],
+) -> Result<Vec<Body>, Kind> {
+    let mut bodies = Vec::new();
     for (i, (arm, task_arm)) in system.arms().iter().zip(task_arms).enumerate() {
         let meshes = MeshPaths {
             robot_dir: task_arm
@@ -103,9 +130,9 @@ pub(super) fn resolve_collision(
                 .parent()
                 .map(Path::to_path_buf)
                 .unwrap_or_default(),
-            package_paths: package_paths.clone(),
+            package_paths: package_paths.to_vec(),
         };
-        arm_bodies.extend(
+        bodies.extend(
             coop_collision::arm_bodies(&arm.model, i, &task_arm.name, &meshes)
                 .map_err(Kind::Collision)?,
         );
@@ -113,7 +140,7 @@ pub(super) fn resolve_collision(
             let at = format!("arms[{i}].tool_geometry");
             let (pose, shape) =
                 shape_of(tool_parts(tool), &at, Some(&task_arm.name), input.base_dir)?;
-            arm_bodies.push(Body {
+            bodies.push(Body {
                 name: format!("{}/tool", task_arm.name),
                 attachment: Attachment::Tool { arm: i },
                 role: Role::Tool,
@@ -121,6 +148,11 @@ pub(super) fn resolve_collision(
             });
         }
     }
+    Ok(bodies)
+}
+
+/// `[[obstacles]]` as `obstacle:NAME` bodies fixed in the world.
+fn obstacles(input: &CollisionInput<'_>) -> Result<Vec<Body>, Kind> {
     let mut obstacles = Vec::with_capacity(input.obstacles.len());
     for (k, o) in input.obstacles.iter().enumerate() {
         let at = format!("obstacles[{k}]");
@@ -145,14 +177,7 @@ pub(super) fn resolve_collision(
             parts: vec![(pose, shape)],
         });
     }
-    Ok(Some(CollisionSetup {
-        margin,
-        floor,
-        allow,
-        arm_bodies,
-        obstacles,
-        object: object_shape(input)?,
-    }))
+    Ok(obstacles)
 }
 
 /// The object's box (`size`) or mesh (`mesh`, its convex hull), at its pose at t = 0.
