@@ -215,3 +215,27 @@ fn layout_candidates_that_collide_are_infeasible_under_that_reason() {
     ));
     assert!(evaluations[6].score().is_some(), "{:?}", evaluations[6]);
 }
+
+#[test]
+fn robot_files_with_primitive_geometry_are_checked_without_being_asked_and_check_false_turns_it_off()
+ {
+    // No [collision], no obstacles, no tool geometry: the capsule robot files alone.
+    let path = variant("unasked", |t| {
+        let t = &t[..t.find("[collision]").unwrap()];
+        t.lines()
+            .filter(|l| !l.starts_with("tool_geometry"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    let task = coop::load_task(&path).unwrap();
+    let scene = task.scene().unwrap().unwrap();
+    assert!(
+        scene
+            .pairs()
+            .any(|(a, b)| a == "left/link_4" && b == "right/link_4")
+    );
+    let off = variant("check-off", |t| {
+        t.replace("[collision]\n", "[collision]\ncheck = false\n")
+    });
+    assert!(coop::load_task(&off).unwrap().scene().is_none());
+}
