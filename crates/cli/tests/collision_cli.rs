@@ -104,3 +104,39 @@ fn check_fails_on_the_first_collision_naming_the_pair_time_and_depth() {
     let text = stdout(&coop(&["check", clear.to_str().unwrap(), "--steps", "50"]));
     assert!(text.contains("no collision: smallest clearance"), "{text}");
 }
+
+#[test]
+fn a_report_of_a_checked_task_has_the_clearance_figure_and_others_do_not() {
+    let dir = scratch("collision-report");
+    stdout(&coop(&[
+        "report",
+        "tasks/paper-fixture.toml",
+        "--steps",
+        "40,400",
+        "--mode",
+        "newton",
+        "--out",
+        dir.to_str().unwrap(),
+    ]));
+    let svg = std::fs::read_to_string(dir.join("clearance.svg")).unwrap();
+    // One curve per run, and the margin in the legend.
+    assert_eq!(curves(&svg), 2, "{svg}");
+    assert!(texts(&svg).iter().any(|t| t == "margin"));
+    assert!(
+        std::fs::read_to_string(dir.join("report.html"))
+            .unwrap()
+            .contains("clearance")
+    );
+    let plain = scratch("collision-report-none");
+    stdout(&coop(&[
+        "report",
+        "tasks/two-arms-bar.toml",
+        "--steps",
+        "40",
+        "--mode",
+        "newton",
+        "--out",
+        plain.to_str().unwrap(),
+    ]));
+    assert!(!plain.join("clearance.svg").exists());
+}

@@ -126,6 +126,44 @@ impl<'s> Checker<'s> {
         Ok(())
     }
 
+    /// The smallest signed distance (m) over every pair at the configurations `q`, measured
+    /// exactly and apart from the plan being checked (whose state it leaves as it is); `None`
+    /// when the scene has no pair to check.
+    ///
+    /// # Errors
+    ///
+    /// As [`Checker::visit`].
+    pub fn clearance_at<Q: AsRef<[f64]>>(
+        &mut self,
+        q: &[Q],
+    ) -> Result<Option<f64>, CollisionError> {
+        if q.len() != self.q_inside.len() {
+            return Err(CollisionError::Configuration {
+                arm: q.len().min(self.q_inside.len()),
+                expected: self.q_inside.get(q.len()).map_or(0, Vec::len),
+                given: q.get(self.q_inside.len()).map_or(0, |v| v.as_ref().len()),
+            });
+        }
+        for (arm, (ws, v)) in self.inside.iter_mut().zip(q).enumerate() {
+            let model = &self.scene.arms[arm].model;
+            model.forward_kinematics(ws, v.as_ref()).map_err(|_| {
+                CollisionError::Configuration {
+                    arm,
+                    expected: model.dof(),
+                    given: v.as_ref().len(),
+                }
+            })?;
+        }
+        let mut smallest: Option<f64> = None;
+        for &(a, b) in &self.scene.pairs {
+            let (pa, pb) = (self.frame(a, At::Inside), self.frame(b, At::Inside));
+            let (ba, bb) = (&self.scene.bodies[a], &self.scene.bodies[b]);
+            let d = signed_distance(ba, &pa, bb, &pb, &mut self.scratch);
+            smallest = Some(smallest.map_or(d, |s| s.min(d)));
+        }
+        Ok(smallest)
+    }
+
     /// The results so far.
     pub fn report(&self) -> CollisionReport {
         self.acc.report(self.scene, self.evaluations)

@@ -9,6 +9,7 @@ use coop_se3::{Isometry3, Vector3};
 use nalgebra::Point3;
 
 use crate::task::Task;
+use coop_collision::Checker;
 
 /// Instants of the 3D animation of `report.html`, evenly spread from t = 0 to t_f (each one
 /// the plan's state at that instant, not an interpolation).
@@ -71,6 +72,9 @@ pub struct Series {
     pub q: Vec<Vec<Joints>>,
     /// Per arm, its smallest singular value at `t` (empty with [`Detail::Errors`]).
     pub sigma: Vec<Vec<f64>>,
+    /// The smallest clearance (mm, negative: penetration) over every pair the collision check
+    /// keeps apart, measured exactly at `t` (empty for a task without a check: [`Task::scene`]).
+    pub clearance_mm: Vec<f64>,
     /// At each snapshot instant: its time, each arm's configuration, the desired master grasp
     /// (none with [`Detail::Errors`]).
     pub snapshots: Vec<(f64, Vec<Joints>, Isometry3<f64>)>,
@@ -108,6 +112,7 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
         eps_o_deg: Vec::new(),
         q: vec![Vec::new(); if everything { m } else { 0 }],
         sigma: vec![Vec::new(); if everything { m } else { 0 }],
+        clearance_mm: Vec::new(),
         snapshots: Vec::new(),
         frames: Vec::new(),
         summary: None,
@@ -116,6 +121,9 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
     let snapshot_steps = spread(SNAPSHOTS, total, everything);
     let frame_steps = spread(ANIMATION_FRAMES.min(total + 1), total, everything);
     let mut next_frame = 0;
+    // The task's collision scene (its errors were raised when it loaded) and a checker of it.
+    let scene = task.scene().and_then(Result::ok);
+    let mut checker = scene.as_ref().map(Checker::new);
     // Each bin of `stride` instants keeps its largest errors and its last state.
     let (mut bin_p, mut bin_o) = (0.0f64, 0.0f64);
     let mut visitor = |step: &StepView<'_>| {
@@ -150,6 +158,10 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
             }
             for (i, sigma) in series.sigma.iter_mut().enumerate() {
                 sigma.push(step.sigma_min[i]);
+            }
+            // The planner's configurations fit the scene's arms, which has pairs when it exists.
+            if let Some(Ok(Some(d))) = checker.as_mut().map(|c| c.clearance_at(step.q)) {
+                series.clearance_mm.push(d * 1e3);
             }
             bin_p = 0.0;
             bin_o = 0.0;

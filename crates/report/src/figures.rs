@@ -38,6 +38,44 @@ pub(crate) fn error_figures(task: &Task, runs: &[Series], dir: &Path) -> Result<
     .write(dir, FIGURES[1])
 }
 
+/// The smallest clearance of every run against time, with the check's margin dashed (a task
+/// with a collision check only).
+pub(crate) fn clearance_figure(
+    task: &Task,
+    runs: &[Series],
+    dir: &Path,
+) -> Result<(), ReportError> {
+    let curves = runs
+        .iter()
+        .map(|s| Curve {
+            label: &s.label,
+            points: s
+                .t
+                .iter()
+                .copied()
+                .zip(s.clearance_mm.iter().copied())
+                .collect(),
+        })
+        .collect();
+    let margin = task.collision.as_ref().map_or(0.0, |c| c.margin);
+    LineFigure {
+        title: format!(
+            "{}: smallest clearance between bodies that may not touch",
+            task.name
+        ),
+        y_label: "clearance (mm)",
+        log_y: false,
+        curves,
+        // The margin in a colour of its own, the one after the runs'.
+        levels: vec![Level {
+            label: "margin".into(),
+            y: margin * 1e3,
+            curve: runs.len(),
+        }],
+    }
+    .write(dir, crate::CLEARANCE_FIGURE)
+}
+
 /// Each arm's smallest singular value along `last`, in the arm's colour of the 3D view.
 pub(crate) fn sigma_figure(task: &Task, last: &Series, dir: &Path) -> Result<(), ReportError> {
     let curves = task

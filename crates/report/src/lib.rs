@@ -31,5 +31,9 @@ pub const FIGURES: [&str; 4] = [
     "fig6-snapshots.svg",
 ];
 
+/// The figure of the smallest clearance against time, written for a task with a collision check
+/// (docs/collisions.md).
+pub const CLEARANCE_FIGURE: &str = "clearance.svg";
+
 /// The self-contained page a report writes beside the figures.
 pub const REPORT_HTML: &str = "report.html";

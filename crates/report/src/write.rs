@@ -6,7 +6,9 @@ use coop::planner::Mode;
 use coop::report_data::{Detail, Series, record};
 use coop::task::Task;
 
-use crate::figures::{error_figures, joint_figure_names, joint_figures, sigma_figure};
+use crate::figures::{
+    clearance_figure, error_figures, joint_figure_names, joint_figures, sigma_figure,
+};
 use crate::snapshots::snapshots_figure;
 use crate::{FIGURES, REPORT_HTML, ReportError};
 
@@ -35,6 +37,9 @@ pub fn write_report(
     })?;
     let runs = record_runs(task, steps, modes)?;
     error_figures(task, &runs, dir)?;
+    if task.collision.is_some() {
+        clearance_figure(task, &runs, dir)?;
+    }
     // The joints, sigma_min and Fig. 6 of the last run (the last mode, the largest N given last).
     let Some(last) = runs.last() else {
         return Err(ReportError::NoRuns);
@@ -62,6 +67,9 @@ pub fn write_report(
 /// and the page.
 fn file_names(task: &Task, png: bool) -> Vec<String> {
     let mut names: Vec<String> = FIGURES.iter().map(|s| (*s).to_owned()).collect();
+    if task.collision.is_some() {
+        names.push(crate::CLEARANCE_FIGURE.to_owned());
+    }
     names.extend(joint_figure_names(
         task.arms.iter().map(|a| a.name.as_str()),
     ));
