@@ -96,15 +96,7 @@ impl<'s> Checker<'s> {
     /// [`CollisionError::Configuration`] when `q` does not hold one vector of each arm's joint
     /// count (nothing is checked then).
     pub fn visit<Q: AsRef<[f64]>>(&mut self, t: f64, q: &[Q]) -> Result<(), CollisionError> {
-        let mismatch = (0..self.q_now.len().max(q.len()))
-            .find(|&i| q.get(i).map(|v| v.as_ref().len()) != self.q_now.get(i).map(Vec::len));
-        if let Some(arm) = mismatch {
-            return Err(CollisionError::Configuration {
-                arm,
-                expected: self.q_now.get(arm).map_or(0, Vec::len),
-                given: q.get(arm).map_or(0, |v| v.as_ref().len()),
-            });
-        }
+        self.fits(q)?;
         for (to, from) in self.q_now.iter_mut().zip(q) {
             to.copy_from_slice(from.as_ref());
         }
@@ -137,13 +129,7 @@ impl<'s> Checker<'s> {
         &mut self,
         q: &[Q],
     ) -> Result<Option<f64>, CollisionError> {
-        if q.len() != self.q_inside.len() {
-            return Err(CollisionError::Configuration {
-                arm: q.len().min(self.q_inside.len()),
-                expected: self.q_inside.get(q.len()).map_or(0, Vec::len),
-                given: q.get(self.q_inside.len()).map_or(0, |v| v.as_ref().len()),
-            });
-        }
+        self.fits(q)?;
         for (arm, (ws, v)) in self.inside.iter_mut().zip(q).enumerate() {
             let model = &self.scene.arms[arm].model;
             model.forward_kinematics(ws, v.as_ref()).map_err(|_| {
@@ -162,6 +148,22 @@ impl<'s> Checker<'s> {
             smallest = Some(smallest.map_or(d, |s| s.min(d)));
         }
         Ok(smallest)
+    }
+
+    /// [`CollisionError::Configuration`] for the first arm whose vector in `q` is missing, extra
+    /// or of another length than the arm's joint count.
+    fn fits<Q: AsRef<[f64]>>(&self, q: &[Q]) -> Result<(), CollisionError> {
+        let dofs = &self.q_now;
+        let mismatch = (0..dofs.len().max(q.len()))
+            .find(|&i| q.get(i).map(|v| v.as_ref().len()) != dofs.get(i).map(Vec::len));
+        match mismatch {
+            None => Ok(()),
+            Some(arm) => Err(CollisionError::Configuration {
+                arm,
+                expected: dofs.get(arm).map_or(0, Vec::len),
+                given: q.get(arm).map_or(0, |v| v.as_ref().len()),
+            }),
+        }
     }
 
     /// The results so far.

@@ -198,3 +198,28 @@ fn a_configuration_that_does_not_fit_is_refused_not_a_panic() {
     assert!(checker.visit(0.0, &[[0.0; 6], [0.0; 6]]).is_err());
     assert!(checker.visit(0.0, &[[0.0; 6]]).is_ok());
 }
+
+#[test]
+fn clearance_at_refuses_a_configuration_that_does_not_fit_as_visit_does() {
+    let arms = vec![rx90l("R1", Isometry3::identity())];
+    let bodies = links(&arms);
+    let scene = Scene::new(arms, &bodies, &[], 0.0).unwrap();
+    let mut checker = Checker::new(&scene);
+    let error = checker.clearance_at(&[[0.0; 5]]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "arm 0: 5 joint values given, the arm has 6 (0: no such arm)"
+    );
+    let error = checker.clearance_at(&[[0.0; 6], [0.0; 6]]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "arm 1: 6 joint values given, the arm has 0 (0: no such arm)"
+    );
+    assert!(
+        checker
+            .clearance_at(&[[0.1, -0.2, 0.4, 0.0, 0.3, 0.0]])
+            .unwrap()
+            .unwrap()
+            > 0.0
+    );
+}
