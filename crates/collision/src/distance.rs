@@ -10,7 +10,7 @@ use parry3d_f64::query::{
     epa::EPA,
     gjk::{self, CsoPoint, GJKResult, VoronoiSimplex},
 };
-use parry3d_f64::shape::Shape;
+use parry3d_f64::shape::{Segment, Shape, SupportMap};
 
 use crate::convert::pose;
 use crate::scene::Prepared;
@@ -86,6 +86,21 @@ fn signed(
     };
     let pos12 = pose_a.inv_mul(pose_b);
     let dir = pos12.translation.try_normalize().unwrap_or(Vector::X);
+    // Rounded shapes are measured by their cores first: GJK ends in a few iterations on a
+    // segment or a point, where on a capsule's or a ball's curved support map it creeps to its
+    // tolerance. Apart cores give the exact signed distance of the Minkowski sums, depth
+    // included: (ra + rb) - |core_a - core_b|.
+    let ((ca, ra), (cb, rb)) = (core(a, sa), core(b, sb));
+    if ra > 0.0 || rb > 0.0 {
+        scratch
+            .simplex
+            .reset(CsoPoint::from_shapes(&pos12, ca, cb, dir));
+        if let GJKResult::ClosestPoints(p1, p2, _) =
+            gjk::closest_points(&pos12, ca, cb, f64::MAX, true, &mut scratch.simplex)
+        {
+            return (p1 - p2).length() - ra - rb;
+        }
+    }
     scratch
         .simplex
         .reset(CsoPoint::from_shapes(&pos12, sa, sb, dir));
@@ -106,6 +121,22 @@ fn signed(
         }
         // GJK did not converge: count the shapes as touching, never as apart.
         _ => 0.0,
+    }
+}
+
+/// A shape as a core and the radius swept around it: a capsule's segment, a ball's centre (as a
+/// segment of length 0), or the shape itself with radius 0.
+fn core<'a>(shape: &'a dyn Shape, support: &'a dyn SupportMap) -> (&'a dyn SupportMap, f64) {
+    const CENTRE: Segment = Segment {
+        a: Vector::ZERO,
+        b: Vector::ZERO,
+    };
+    if let Some(capsule) = shape.as_capsule() {
+        (&capsule.segment, capsule.radius)
+    } else if let Some(ball) = shape.as_ball() {
+        (&CENTRE, ball.radius)
+    } else {
+        (support, 0.0)
     }
 }
 
