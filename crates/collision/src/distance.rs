@@ -25,10 +25,14 @@ pub(crate) fn lower_bound(
 ) -> f64 {
     let centre = |x: &Prepared, frame: &Isometry3<f64>| frame * Point3::from(x.sphere.centre);
     match (a.floor, b.floor) {
-        (true, true) => f64::INFINITY,
-        (true, false) => height(world_from_a, &centre(b, world_from_b)) - b.sphere.radius,
-        (false, true) => height(world_from_b, &centre(a, world_from_a)) - a.sphere.radius,
-        (false, false) => {
+        (Some(_), Some(_)) => f64::INFINITY,
+        (Some(plane), None) => {
+            height(&(world_from_a * plane), &centre(b, world_from_b)) - b.sphere.radius
+        }
+        (None, Some(plane)) => {
+            height(&(world_from_b * plane), &centre(a, world_from_a)) - a.sphere.radius
+        }
+        (None, None) => {
             (centre(a, world_from_a) - centre(b, world_from_b)).norm()
                 - a.sphere.radius
                 - b.sphere.radius
@@ -36,7 +40,7 @@ pub(crate) fn lower_bound(
     }
 }
 
-/// A point's height above the floor placed at `world_from_floor` (its z = 0 plane).
+/// A point's height above the floor's plane placed at `world_from_floor` (its z = 0 plane).
 fn height(world_from_floor: &Isometry3<f64>, point: &Point3<f64>) -> f64 {
     (world_from_floor.inverse() * point).z
 }

@@ -30,8 +30,9 @@ pub(crate) struct Prepared {
     pub parts: Vec<(Isometry3<f64>, SharedShape)>,
     /// Around every part, in the attachment's frame (infinite for the floor).
     pub sphere: BoundingSphere,
-    /// The floor: its lower bounds are heights, not sphere distances.
-    pub floor: bool,
+    /// The floor's plane (its z = 0, solid below) in the attachment's frame: for the floor,
+    /// lower bounds are heights above it, not sphere distances.
+    pub floor: Option<Isometry3<f64>>,
     /// Per joint `j` of its arm that moves it: a bound on the distance of any of its points
     /// from joint `j`'s origin, whatever the configuration (`reach`), or, for a prismatic joint,
     /// 1 (a translation moves every point by the joint's increment).
@@ -191,7 +192,7 @@ fn may_touch(bodies: &[Body], arms: &[SceneArm], chains: &Chains, a: usize, b: u
 fn prepare(body: &Body, arms: &[SceneArm]) -> Result<Prepared, CollisionError> {
     let mut parts = Vec::with_capacity(body.parts.len());
     let mut spheres = Vec::with_capacity(body.parts.len());
-    let mut floor = false;
+    let mut floor = None;
     for (frame_from_shape, shape) in &body.parts {
         let (parry, shape_from_parry) = shape.parry(&body.name)?;
         parts.push((frame_from_shape * shape_from_parry, parry));
@@ -200,7 +201,9 @@ fn prepare(body: &Body, arms: &[SceneArm]) -> Result<Prepared, CollisionError> {
             centre: (frame_from_shape * nalgebra::Point3::from(s.centre)).coords,
             radius: s.radius,
         });
-        floor |= matches!(shape, crate::shape::Shape::HalfSpace);
+        if matches!(shape, crate::shape::Shape::HalfSpace) {
+            floor = Some(*frame_from_shape);
+        }
     }
     let sphere = enclosing(&spheres);
     let reach = match body.attachment {

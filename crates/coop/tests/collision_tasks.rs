@@ -239,3 +239,40 @@ fn robot_files_with_primitive_geometry_are_checked_without_being_asked_and_check
     });
     assert!(coop::load_task(&off).unwrap().scene().is_none());
 }
+
+/// The floor's lower bound is a height above the floor, wherever the floor is: a floor raised
+/// above the bar (z = 0.5 m at the start) is hit at t = 0 by the bar and by the left gripper (a
+/// small box, whose bounding sphere alone would clear a floor at z = 0), and a floor at 0.2 m
+/// is cleared by every body.
+#[test]
+fn a_raised_floor_is_measured_from_its_own_height() {
+    let above = variant("floor-above", |t| t.replace("floor = 0.0", "floor = 0.6"));
+    let run = coop::load_task(&above)
+        .unwrap()
+        .plan(50, coop::planner::Mode::Newton)
+        .unwrap();
+    let report = run.collisions.unwrap();
+    assert!(
+        report
+            .collisions
+            .iter()
+            .any(|c| (c.a == "object" || c.b == "object")
+                && (c.a == "floor" || c.b == "floor")
+                && c.t_first == 0.0),
+        "{report:?}"
+    );
+    assert!(
+        report
+            .collisions
+            .iter()
+            .any(|c| (c.a == "left/tool" || c.b == "left/tool") && c.t_first == 0.0),
+        "{report:?}"
+    );
+    let below = variant("floor-below", |t| t.replace("floor = 0.0", "floor = 0.2"));
+    let run = coop::load_task(&below)
+        .unwrap()
+        .plan(50, coop::planner::Mode::Newton)
+        .unwrap();
+    let report = run.collisions.unwrap();
+    assert!(report.collisions.is_empty(), "{report:?}");
+}
