@@ -39,6 +39,8 @@ pub struct Checker<'s> {
     scene: &'s Scene,
     now: Vec<ArmWorkspace>,
     fresh: Vec<bool>,
+    /// Per body: its attachment's world pose at the current instant, once a pair needed it.
+    posed: Vec<Option<Isometry3<f64>>>,
     inside: Vec<ArmWorkspace>,
     q_inside: Vec<Vec<f64>>,
     q_prev: Vec<Vec<f64>>,
@@ -72,6 +74,7 @@ impl<'s> Checker<'s> {
             scene,
             now: ws.clone(),
             fresh: vec![false; scene.arms.len()],
+            posed: vec![None; scene.bodies.len()],
             inside: ws,
             q_inside: q.clone(),
             q_prev: q.clone(),
@@ -102,6 +105,7 @@ impl<'s> Checker<'s> {
         }
         self.t_now = t;
         self.fresh.fill(false);
+        self.posed.fill(None);
         if !self.started {
             self.started = true;
             for p in 0..self.scene.pairs.len() {
@@ -270,8 +274,22 @@ impl<'s> Checker<'s> {
         }
     }
 
-    /// The world pose of body `x`'s attachment frame.
+    /// The world pose of body `x`'s attachment frame (at the current instant computed once: a
+    /// body is in many pairs).
     fn frame(&mut self, x: usize, at: At) -> Isometry3<f64> {
+        if let At::Now = at {
+            if let Some(pose) = self.posed[x] {
+                return pose;
+            }
+            let pose = self.attachment_pose(x, at);
+            self.posed[x] = Some(pose);
+            return pose;
+        }
+        self.attachment_pose(x, at)
+    }
+
+    /// [`Checker::frame`] computed.
+    fn attachment_pose(&mut self, x: usize, at: At) -> Isometry3<f64> {
         let body = &self.scene.bodies[x];
         let Some(arm) = body.attachment.arm() else {
             return Isometry3::identity();
