@@ -9,6 +9,8 @@
 //! - [`Checker`]: visits a plan's instants; exact distances by parry3d at the instants where
 //!   they matter, and between instants a proved bound on how far any point moves, subdividing a
 //!   segment only where that bound reaches the clearance ([`check`](crate::Checker) module docs).
+//! - [`ClearanceGradient`]: an arm's nearest obstacle (or the floor), its closest points and the
+//!   gradient of that clearance in joint space, for the planner's null-space clearance term.
 //!
 //! Distances are parry3d's (`parry3d-f64`, glam-based: [`convert`] is the one place that
 //! translates to and from nalgebra).
@@ -19,6 +21,7 @@ mod body;
 mod check;
 mod distance;
 mod error;
+mod gradient;
 mod mesh;
 mod report;
 mod scene;
@@ -27,6 +30,7 @@ mod shape;
 pub use body::{Attachment, Body, Role, arm_bodies};
 pub use check::Checker;
 pub use error::CollisionError;
+pub use gradient::{ClearanceGradient, Nearest};
 pub use mesh::{MAX_MESH_BYTES, MeshPaths, mesh_vertices};
 pub use report::{CollisionReport, Contact};
 pub use scene::{Scene, SceneArm};

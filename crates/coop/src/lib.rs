@@ -12,6 +12,7 @@ pub use coop_metrics as metrics;
 pub use coop_planner as planner;
 
 pub mod batch;
+mod clearance;
 pub mod csv;
 pub mod files;
 pub mod generate;

@@ -12,9 +12,10 @@
 
 use coop_planner::{
     LimitCheck, LimitKind, Mode, PlanError, PlannerConfig, Run, RunSummary, StepView, StepVisitor,
-    Violation, plan,
+    Violation, plan, plan_with_null_space,
 };
 
+use crate::clearance::ClearanceTerm;
 use crate::task::Task;
 use coop_collision::{Checker, CollisionReport};
 
@@ -86,7 +87,14 @@ impl Task {
         let scene = self.scene().and_then(Result::ok);
         let collisions = CollisionVisitor(scene.as_ref().map(Checker::new));
         let mut all = ((Lend(visitor), LimitCheck::new(&self.system)), collisions);
-        let summary = plan(&self.problem(), run, config, &mut all)?;
+        // `[planner] clearance_gain`: the redundant arms' links pushed from the obstacles.
+        let summary = match scene.as_ref().filter(|_| self.clearance_gain > 0.0) {
+            Some(scene) => {
+                let mut term = ClearanceTerm::new(scene, self.clearance_gain);
+                plan_with_null_space(&self.problem(), run, config, &mut term, &mut all)?
+            }
+            None => plan(&self.problem(), run, config, &mut all)?,
+        };
         let ((_, limits), collisions) = all;
         Ok(TaskRun {
             summary,

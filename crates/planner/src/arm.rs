@@ -6,6 +6,7 @@ use coop_se3::{Isometry3, Twist, log_se3};
 
 use crate::conditioning::{ConditioningCounts, SigmaMonitor, exact};
 use crate::joints::{Joints, MAX_JOINTS, PaddedJoints, add, joints};
+use crate::null_space::Preference;
 use crate::solver::Solver;
 
 /// One arm along a plan (6 to [`MAX_JOINTS`] joints): its configuration, the forward
@@ -140,13 +141,24 @@ impl<'m> ArmStepper<'m> {
         log_se3(&(self.base_from_tool.inverse() * base_from_target))
     }
 
-    /// `-gain grad H(q)`: the null-space motion per unit of `gain` (see the type's docs).
-    fn null_space_motion(&self, q: &[f64], gain: f64) -> PaddedJoints {
+    /// `-gain grad H(q)`: the null-space motion per unit of `gain` (see the type's docs), plus
+    /// the `preference`'s velocity at `q` times its scale ([`crate::NullSpaceTerm`]).
+    fn null_space_motion(
+        &self,
+        q: &[f64],
+        gain: f64,
+        preference: Option<&mut Preference<'_>>,
+    ) -> PaddedJoints {
         let mut z = PaddedJoints::zeros();
         if gain != 0.0 {
             for (j, &qj) in q.iter().enumerate() {
                 z[j] = -gain * (qj - self.centre[j]) * self.weight[j];
             }
+        }
+        if let Some(p) = preference {
+            let mut v = PaddedJoints::zeros();
+            p.term.velocity(p.arm, q, &mut v.as_mut_slice()[..q.len()]);
+            z += v * p.scale;
         }
         z
     }
@@ -163,8 +175,21 @@ impl<'m> ArmStepper<'m> {
         h: f64,
         gain: f64,
     ) -> Result<(), StepError> {
-        let k1 = self.rate_here(start, gain)?;
-        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle, gain)?;
+        self.midpoint_with(start, middle, h, gain, None)
+    }
+
+    /// [`ArmStepper::midpoint`] with a [`crate::NullSpaceTerm`]'s velocity added to the
+    /// null-space rate at each stage.
+    pub(crate) fn midpoint_with(
+        &mut self,
+        start: &Twist,
+        middle: &Twist,
+        h: f64,
+        gain: f64,
+        mut preference: Option<&mut Preference<'_>>,
+    ) -> Result<(), StepError> {
+        let k1 = self.rate_here(start, gain, preference.as_deref_mut())?;
+        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle, gain, preference)?;
         self.advance(&add(&self.q, h, &k2))
     }
 
@@ -179,10 +204,26 @@ impl<'m> ArmStepper<'m> {
         h: f64,
         gain: f64,
     ) -> Result<(), StepError> {
-        let k1 = self.rate_here(start, gain)?;
-        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle, gain)?;
-        let k3 = self.rate_at(&add(&self.q, 0.5 * h, &k2), middle, gain)?;
-        let k4 = self.rate_at(&add(&self.q, h, &k3), end, gain)?;
+        self.rk4_with(start, middle, end, h, gain, None)
+    }
+
+    /// [`ArmStepper::rk4`] with a [`crate::NullSpaceTerm`]'s velocity added to the null-space
+    /// rate at each stage.
+    pub(crate) fn rk4_with(
+        &mut self,
+        start: &Twist,
+        middle: &Twist,
+        end: &Twist,
+        h: f64,
+        gain: f64,
+        mut preference: Option<&mut Preference<'_>>,
+    ) -> Result<(), StepError> {
+        let k1 = self.rate_here(start, gain, preference.as_deref_mut())?;
+        let p = preference.as_deref_mut();
+        let k2 = self.rate_at(&add(&self.q, 0.5 * h, &k1), middle, gain, p)?;
+        let p = preference.as_deref_mut();
+        let k3 = self.rate_at(&add(&self.q, 0.5 * h, &k2), middle, gain, p)?;
+        let k4 = self.rate_at(&add(&self.q, h, &k3), end, gain, preference)?;
         let mut q = joints(&self.q);
         for (j, qj) in q.iter_mut().enumerate() {
             *qj += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
@@ -191,15 +232,26 @@ impl<'m> ArmStepper<'m> {
     }
 
     /// `dq/dtau` at the current configuration (its FK and Jacobian are at hand).
-    fn rate_here(&self, v_body: &Twist, gain: f64) -> Result<Joints, StepError> {
+    fn rate_here(
+        &self,
+        v_body: &Twist,
+        gain: f64,
+        preference: Option<&mut Preference<'_>>,
+    ) -> Result<Joints, StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
-        let z = || self.null_space_motion(&self.q, gain);
+        let z = || self.null_space_motion(&self.q, gain, preference);
         Ok(self.solver.rates(&rhs, z, self.q.len(), self.lambda2)?)
     }
 
     /// `dq/dtau` at `q`: FK and Jacobian there (in the workspace, which [`Self::advance`]
     /// restores), then the solve.
-    fn rate_at(&mut self, q: &[f64], v_body: &Twist, gain: f64) -> Result<Joints, StepError> {
+    fn rate_at(
+        &mut self,
+        q: &[f64],
+        v_body: &Twist,
+        gain: f64,
+        preference: Option<&mut Preference<'_>>,
+    ) -> Result<Joints, StepError> {
         let restore = |this: &mut Self| {
             this.model
                 .forward_kinematics(&mut this.ws, &this.q)
@@ -209,7 +261,7 @@ impl<'m> ArmStepper<'m> {
             self.model.forward_kinematics(&mut self.ws, q)?;
             let solver = Solver::at(self.model, &self.ws)?;
             let rhs = self.model.body_twist_in_base_axes(&self.ws, v_body);
-            let z = || self.null_space_motion(q, gain);
+            let z = || self.null_space_motion(q, gain, preference);
             Ok::<_, StepError>(solver.rates(&rhs, z, q.len(), self.lambda2)?)
         })();
         if result.is_err() {
@@ -263,6 +315,17 @@ impl<'m> ArmStepper<'m> {
     /// `-weight (I - J^+ J) grad H(q)` (see the type's docs); for six joints the same as
     /// [`ArmStepper::step`].
     pub fn step_with_null_space(&mut self, xi_body: &Twist, weight: f64) -> Result<(), StepError> {
+        self.step_with(xi_body, weight, None)
+    }
+
+    /// [`ArmStepper::step_with_null_space`] with a [`crate::NullSpaceTerm`]'s velocity added to
+    /// the null-space motion (a redundant arm only: the six-joint solve never reads it).
+    pub(crate) fn step_with(
+        &mut self,
+        xi_body: &Twist,
+        weight: f64,
+        preference: Option<&mut Preference<'_>>,
+    ) -> Result<(), StepError> {
         let rhs = self.model.body_twist_in_base_axes(&self.ws, xi_body);
         // Six joints, undamped: eq. (20) in fixed-size arrays, so that the increment stays in
         // registers instead of passing through a `Joints` buffer.
@@ -280,7 +343,7 @@ impl<'m> ArmStepper<'m> {
             let q: [f64; 6] = std::array::from_fn(|j| q0[j] + dq[j]);
             return self.advance(&q);
         }
-        let z = || self.null_space_motion(&self.q, weight);
+        let z = || self.null_space_motion(&self.q, weight, preference);
         let mut q = self.solver.rates(&rhs, z, self.q.len(), self.lambda2)?;
         for (q, q0) in q.iter_mut().zip(&self.q) {
             *q += q0;

@@ -23,7 +23,8 @@
 //! time-parameterised plan and the fastest `t_f` under the limits ([`LimitCheck`]), periodic
 //! re-initialisation by IK (`PlannerConfig::reinit_every`), the smallest N for an eps_p target
 //! with the joint path sampled ([`smallest_steps_for_eps_p`]), redundant arms (least-norm rates
-//! with a null-space term away from the joint limits, `PlannerConfig::null_space_gain`),
+//! with a null-space term away from the joint limits, `PlannerConfig::null_space_gain`, and a
+//! hook for any other null-space preference, [`NullSpaceTerm`] with [`plan_with_null_space`]),
 //! singularity robustness (damped least squares with the motion slowed for all arms together,
 //! [`Damping`]), and the per-arm step on its own ([`ArmStepper`]).
 //!
@@ -68,6 +69,7 @@ mod initial;
 mod joints;
 mod limits;
 mod mode;
+mod null_space;
 mod path;
 mod plan;
 mod predictor;
@@ -89,7 +91,8 @@ pub use initial::InitialConfiguration;
 pub use joints::{Joints, MAX_JOINTS};
 pub use limits::{JointUse, LimitCheck, LimitKind, Violation};
 pub use mode::Mode;
-pub use plan::plan;
+pub use null_space::NullSpaceTerm;
+pub use plan::{plan, plan_with_null_space};
 pub use problem::{Motion, Problem};
 pub use search::{SmallestSteps, smallest_steps_for_eps_p};
 pub use summary::{DegradedStep, RunSummary};

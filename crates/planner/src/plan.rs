@@ -6,6 +6,7 @@ use crate::config::{self, PlannerConfig, Run};
 use crate::error::PlanError;
 use crate::initial::initial_configurations;
 use crate::joints::MAX_JOINTS;
+use crate::null_space::NullSpaceTerm;
 use crate::path::Instants;
 use crate::problem::Problem;
 use crate::stepper::SystemStepper;
@@ -24,6 +25,30 @@ pub fn plan<V: StepVisitor>(
     config: &PlannerConfig,
     visitor: &mut V,
 ) -> Result<RunSummary, PlanError> {
+    steps(problem, run, config, None, visitor)
+}
+
+/// [`plan`], with `term`'s preferred joint velocity added to every redundant arm's null-space
+/// motion ([`NullSpaceTerm`]): the tool twists, and so the grasp path, are those of [`plan`];
+/// arms of six joints move exactly as in [`plan`].
+pub fn plan_with_null_space<V: StepVisitor>(
+    problem: &Problem<'_>,
+    run: Run,
+    config: &PlannerConfig,
+    term: &mut dyn NullSpaceTerm,
+    visitor: &mut V,
+) -> Result<RunSummary, PlanError> {
+    steps(problem, run, config, Some(term), visitor)
+}
+
+/// Steps 0-5, with or without a null-space term.
+fn steps<'t, V: StepVisitor>(
+    problem: &Problem<'_>,
+    run: Run,
+    config: &PlannerConfig,
+    mut term: Option<&mut (dyn NullSpaceTerm + 't)>,
+    visitor: &mut V,
+) -> Result<RunSummary, PlanError> {
     config::check(&run, config)?;
     check_joint_counts(problem.system)?;
     // Step 1: the motion decomposed by eq. (12), each instant's desired pose in closed form.
@@ -38,7 +63,7 @@ pub fn plan<V: StepVisitor>(
         // Step 2: the next elementary segment of the path.
         let segment = instants.next(weakest);
         // Steps 3-5 for every arm: differentials (eq. 18), joint increments (eq. 20), update.
-        arms.step(&segment)?;
+        arms.step(&segment, term.as_deref_mut())?;
         hand_over(&arms, visitor)?;
     }
     arms.finish()

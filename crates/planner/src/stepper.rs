@@ -14,6 +14,7 @@ use crate::error::PlanError;
 use crate::initial::reinitialised;
 use crate::joints::Joints;
 use crate::mode::Mode;
+use crate::null_space::{NullSpaceTerm, Preference};
 use crate::path::Segment;
 use crate::predictor::{JointPredictor, Weights};
 use crate::summary::{DegradedStep, RunSummary};
@@ -199,9 +200,14 @@ impl<'a> SystemStepper<'a> {
         Ok(weakest.0)
     }
 
-    /// Steps 3 to 5 for every arm over `segment`, then the instant reached.
+    /// Steps 3 to 5 for every arm over `segment`, then the instant reached; `term` adds its
+    /// preferred velocity to the redundant arms' null-space motion.
     #[inline]
-    pub(crate) fn step(&mut self, segment: &Segment) -> Result<(), PlanError> {
+    pub(crate) fn step<'t>(
+        &mut self,
+        segment: &Segment,
+        mut term: Option<&mut (dyn NullSpaceTerm + 't)>,
+    ) -> Result<(), PlanError> {
         // Damped steps start Newton from q_k, as without the predictor: their rates follow
         // the damping, not the path.
         let prediction = if self.mode == Mode::Newton && !segment.degraded() {
@@ -213,7 +219,13 @@ impl<'a> SystemStepper<'a> {
         let mut residual_left = 0.0f64;
         for i in 0..self.arms.len() {
             self.set_damping(i);
-            let (used, residual) = self.arm_step(i, segment, prediction.as_ref())?;
+            let mut preference = term.as_deref_mut().map(|term| Preference {
+                term,
+                arm: i,
+                scale: 0.0,
+            });
+            let (used, residual) =
+                self.arm_step(i, segment, prediction.as_ref(), preference.as_mut())?;
             iterations = iterations.max(used);
             residual_left = residual_left.max(residual);
             self.reinitialise(i, segment)?;
@@ -253,21 +265,36 @@ impl<'a> SystemStepper<'a> {
         i: usize,
         segment: &Segment,
         prediction: Option<&Weights>,
+        mut preference: Option<&mut Preference<'_>>,
     ) -> Result<(usize, f64), PlanError> {
         let system = self.system;
         // The null-space motion of a redundant arm over this segment (per unit of tau).
         let gain = self.config.null_space_gain;
         let h = segment.h;
+        // The time one step takes: the hook's velocity times it is the step's increment, and
+        // over h it is a rate per unit of tau (the Runge-Kutta modes).
+        let dt = self.config.duration / self.steps as f64;
+        if let Some(p) = preference.as_deref_mut() {
+            p.scale = match self.mode {
+                Mode::OpenLoopRk2 | Mode::OpenLoopRk4 if h > 0.0 => dt / h,
+                Mode::OpenLoopRk2 | Mode::OpenLoopRk4 => 0.0,
+                _ => dt,
+            };
+        }
         let stepper = &mut self.arms[i];
         let done = match self.mode {
             Mode::OpenLoop => stepper
-                .step_with_null_space(&system.tool_twist(i, &segment.xi_path), gain * h)
+                .step_with(
+                    &system.tool_twist(i, &segment.xi_path),
+                    gain * h,
+                    preference,
+                )
                 .map(|()| (0, 0.0)),
             Mode::OpenLoopRk2 => {
                 let [start, middle, _] = &segment.velocities;
                 let (start, middle) = (system.tool_twist(i, start), system.tool_twist(i, middle));
                 stepper
-                    .midpoint(&start, &middle, h, gain)
+                    .midpoint_with(&start, &middle, h, gain, preference)
                     .map(|()| (0, 0.0))
             }
             Mode::OpenLoopRk4 => {
@@ -278,16 +305,17 @@ impl<'a> SystemStepper<'a> {
                     system.tool_twist(i, end),
                 );
                 stepper
-                    .rk4(&start, &middle, &end, h, gain)
+                    .rk4_with(&start, &middle, &end, h, gain, preference)
                     .map(|()| (0, 0.0))
             }
             Mode::ClosedLoop => {
                 let target = system.desired_base_from_tool(i, &segment.next);
+                let xi = stepper.residual(&target);
                 stepper
-                    .step_with_null_space(&stepper.residual(&target), gain * h)
+                    .step_with(&xi, gain * h, preference)
                     .map(|()| (1, 0.0))
             }
-            Mode::Newton => return self.newton(i, segment, prediction),
+            Mode::Newton => return self.newton(i, segment, prediction, preference),
         };
         done.map_err(self.step_failed(i))
     }
@@ -300,6 +328,7 @@ impl<'a> SystemStepper<'a> {
         i: usize,
         segment: &Segment,
         prediction: Option<&Weights>,
+        preference: Option<&mut Preference<'_>>,
     ) -> Result<(usize, f64), PlanError> {
         let system = self.system;
         let arm = &system.arms()[i];
@@ -323,7 +352,7 @@ impl<'a> SystemStepper<'a> {
         {
             let predicted = stepper.residual(&target);
             if predicted.norm() <= 0.5 * plain.norm() {
-                let (n, end) = newton(stepper, &target, predicted, 0.0, tolerance, most);
+                let (n, end) = newton(stepper, &target, predicted, (0.0, None), tolerance, most);
                 used = n;
                 converged = end.is_ok_and(|xi| xi.norm() <= tolerance);
             }
@@ -337,7 +366,8 @@ impl<'a> SystemStepper<'a> {
             return Ok((used, 0.0));
         }
         let stepper = &mut self.arms[i];
-        let (n, end) = newton(stepper, &target, plain, weight, tolerance, most);
+        let null_space = (weight, preference);
+        let (n, end) = newton(stepper, &target, plain, null_space, tolerance, most);
         used += n;
         let xi = end.map_err(self.step_failed(i))?;
         let residual = xi.norm();
@@ -489,21 +519,21 @@ impl<'a> SystemStepper<'a> {
 
 /// Newton iterations from the stepper's configuration towards `target`, given the residual
 /// `xi` there: at least one, until the residual is at most `tolerance` or after `most`. The
-/// first iteration carries a redundant arm's null-space term, with `weight`. Returns the
-/// iterations taken and the last residual, or the step's error (the stepper then stays at
-/// the last iterate).
+/// first iteration carries a redundant arm's null-space term, with `weight`, and the
+/// [`NullSpaceTerm`]'s preference, if any. Returns the iterations taken and the last residual,
+/// or the step's error (the stepper then stays at the last iterate).
 fn newton(
     stepper: &mut ArmStepper<'_>,
     target: &Isometry3<f64>,
     mut xi: Twist,
-    weight: f64,
+    (weight, mut preference): (f64, Option<&mut Preference<'_>>),
     tolerance: f64,
     most: usize,
 ) -> (usize, Result<Twist, StepError>) {
     let mut used = 0;
     loop {
         let weight = if used == 0 { weight } else { 0.0 };
-        if let Err(e) = stepper.step_with_null_space(&xi, weight) {
+        if let Err(e) = stepper.step_with(&xi, weight, preference.take()) {
             return (used, Err(e));
         }
         used += 1;

@@ -80,6 +80,7 @@ pub(super) struct PlannerSection {
     pub(super) metric_pairs: Option<String>,
     pub(super) reinit_every: Option<i64>,
     pub(super) null_space_gain: Option<f64>,
+    pub(super) clearance_gain: Option<f64>,
     pub(super) singularity: Option<String>,
     pub(super) damping_onset: Option<f64>,
     pub(super) damping_max: Option<f64>,

@@ -36,6 +36,7 @@
 
 mod arm;
 mod check;
+mod clearance;
 mod collision;
 mod error;
 mod file;

@@ -9,6 +9,7 @@ use coop_se3::Isometry3;
 
 use super::arm::{initial_configuration, load_arm};
 use super::check::{MAX_ARMS, finite, finite3, optional_pose, steps_message, valid_name};
+use super::clearance::clearance_gain;
 use super::collision::{CollisionInput, resolve_collision};
 use super::error::{Kind, field_error};
 use super::file::{ArmSection, ObjectSection, OneOrMany, TaskFile, TaskSection};
@@ -79,6 +80,7 @@ pub(super) fn resolve(
         &system,
         &resolved.task_arms,
     )?;
+    let clearance_gain = clearance_gain(planner.clearance_gain, collision.as_ref(), &system)?;
     let task = Task {
         name,
         description,
@@ -94,6 +96,7 @@ pub(super) fn resolve(
         arms: resolved.task_arms,
         object,
         collision,
+        clearance_gain,
     };
     // The scene's own checks (sizes, hulls, allowed pairs) once, when the task loads.
     if let Some(Err(e)) = task.scene() {

@@ -115,6 +115,10 @@ pub struct Task {
     pub object: Option<TaskObject>,
     /// The collision check's bodies and rules, or `None` when the task has no check.
     pub collision: Option<super::collision::CollisionSetup>,
+    /// `[planner] clearance_gain` (rad/s of joint velocity per m/rad of clearance gradient; 0:
+    /// off): redundant arms' links pushed away from their nearest obstacle or the floor in the
+    /// null space of their Jacobian ([`Task::plan_with`], docs/collisions.md).
+    pub clearance_gain: f64,
 }
 
 impl Task {
