@@ -4,15 +4,55 @@
 //! rounding level, the master's tool poses the same to 1e-12); a gain of 0 plans bit for bit as
 //! without the field; and the field is refused where it could do nothing.
 
-#![allow(clippy::unwrap_used)] // tests fail loudly on purpose
+#![allow(clippy::unwrap_used)]
+// tests fail loudly on purpose
+// A counting global allocator is the one way to see allocations; it only forwards to System.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 
 use std::path::{Path, PathBuf};
 
 use coop::Task;
 use coop::collision::ClearanceGradient;
 use coop::kinematics::Frame;
-use coop::planner::{Mode, Plan, PlanCollector};
+use coop::planner::{
+    Mode, NullSpaceTerm, Plan, PlanCollector, Run, StepView, plan_with_null_space,
+};
 use coop::se3::{Isometry3, Vector3};
+
+struct Counting;
+
+thread_local! {
+    /// This thread's allocations (the harness and the other tests allocate on theirs).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+// SAFETY: forwards to the system allocator unchanged; only counts calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
 
 /// robots/panda.urdf with a sphere on each moving link's origin (its own `<collision>`
 /// elements, if any, left out: the test needs no meshes), written next to the tasks.
@@ -225,4 +265,52 @@ fn the_field_is_refused_where_it_can_do_nothing() {
     let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks"));
     let m = coop::error_chain(&Task::from_toml_str(&text, dir).unwrap_err());
     assert!(m.contains("six joints"), "{m}");
+}
+
+/// A term that prefers nothing.
+struct Nothing(usize);
+
+impl NullSpaceTerm for Nothing {
+    fn velocity(&mut self, _arm: usize, _q: &[f64], _velocity: &mut [f64]) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn a_term_that_prefers_nothing_plans_bit_for_bit_as_the_plain_planner() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/two-pandas-tray.toml"
+    );
+    let task = coop::load_task(file).unwrap();
+    for mode in Mode::ALL {
+        let run = Run { steps: 40, mode };
+        let (mut a, mut b) = (PlanCollector::default(), PlanCollector::default());
+        coop::planner::plan(&task.problem(), run, &task.config, &mut a).unwrap();
+        let mut nothing = Nothing(0);
+        plan_with_null_space(&task.problem(), run, &task.config, &mut nothing, &mut b).unwrap();
+        assert!(nothing.0 >= 80, "{mode}: called {} times", nothing.0);
+        let bits = |p: &Plan| -> Vec<u64> {
+            p.steps
+                .iter()
+                .flat_map(|s| s.q.iter().flatten().map(|x| x.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(a.plan()), bits(b.plan()), "{mode}");
+    }
+}
+
+#[test]
+fn the_term_allocates_nothing_per_instant() {
+    let task = with_gain(GAIN);
+    for mode in [Mode::OpenLoopRk4, Mode::ClosedLoop, Mode::Newton] {
+        let (mut at_warm, mut at_end) = (0, 0);
+        let mut watch = |view: &StepView<'_>| match view.step {
+            50 => at_warm = allocations(),
+            350 => at_end = allocations(),
+            _ => {}
+        };
+        task.plan_visited(400, mode, &mut watch).unwrap();
+        assert_eq!(at_end - at_warm, 0, "{mode}: allocations in 300 instants");
+    }
 }
