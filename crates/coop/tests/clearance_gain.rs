@@ -137,7 +137,8 @@ fn obstacle() -> String {
     )
 }
 
-/// The gain of the tests (rad/s per m/rad): 10 turns the elbow by about 0.3 rad over the 4 s.
+/// The gain of the tests (rad/s per m/rad): 10 moves P1's first joint by about 0.3 rad more
+/// than the plan without it over the 4 s.
 const GAIN: f64 = 10.0;
 
 fn with_gain(gain: f64) -> Task {
@@ -183,6 +184,7 @@ fn the_gain_raises_the_clearance_and_newton_keeps_the_grasp() {
     // 30.1 mm and 41.3 mm when this was written.
     assert!(c_on > c_off + 0.008, "{c_on} vs {c_off}");
     let eps_p = |p: &Plan| p.steps.iter().map(|s| s.metrics.eps_p).fold(0.0, f64::max);
+    eprintln!("Newton eps_p max: {:.2e} m, {:.2e} m", eps_p(&plan_off), eps_p(&plan_on));
     assert!(eps_p(&plan_on) <= 1e-12, "{}", eps_p(&plan_on));
     assert!((eps_p(&plan_on) - eps_p(&plan_off)).abs() <= 1e-12);
     // The master's tool follows the same path: only the arm's self-motion differs.
