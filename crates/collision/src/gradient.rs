@@ -74,10 +74,11 @@ impl<'s> ClearanceGradient<'s> {
                     bx.attachment,
                     Attachment::Link { .. } | Attachment::Tool { .. }
                 );
-                if moving && by.attachment == Attachment::World {
-                    if let Some(arm) = bx.attachment.arm() {
-                        pairs[arm].push((x, y));
-                    }
+                if moving
+                    && by.attachment == Attachment::World
+                    && let Some(arm) = bx.attachment.arm()
+                {
+                    pairs[arm].push((x, y));
                 }
             }
         }

@@ -55,7 +55,8 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 /// robots/panda.urdf with a sphere on each moving link's origin (its own `<collision>`
-/// elements, if any, left out: the test needs no meshes), written next to the tasks.
+/// elements, if any, left out: the test needs no meshes), written next to the tasks; and
+/// without any geometry (`panda-bare.urdf`).
 fn robot_dir() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("clearance-gain");
     std::fs::create_dir_all(&dir).unwrap();
@@ -67,6 +68,7 @@ fn robot_dir() -> PathBuf {
         let end = text[start..].find("</collision>").unwrap() + start + "</collision>".len();
         text.replace_range(start..end, "");
     }
+    let bare = text.clone();
     for (k, radius) in [0.08, 0.08, 0.07, 0.07, 0.06, 0.06, 0.05]
         .iter()
         .enumerate()
@@ -80,7 +82,10 @@ fn robot_dir() -> PathBuf {
     }
     // Written once per test process (the tests run in parallel), under a name of its own.
     static WRITTEN: std::sync::Once = std::sync::Once::new();
-    WRITTEN.call_once(|| std::fs::write(dir.join("panda-spheres.urdf"), text).unwrap());
+    WRITTEN.call_once(|| {
+        std::fs::write(dir.join("panda-spheres.urdf"), text).unwrap();
+        std::fs::write(dir.join("panda-bare.urdf"), bare).unwrap();
+    });
     dir
 }
 
@@ -184,7 +189,11 @@ fn the_gain_raises_the_clearance_and_newton_keeps_the_grasp() {
     // 30.1 mm and 41.3 mm when this was written.
     assert!(c_on > c_off + 0.008, "{c_on} vs {c_off}");
     let eps_p = |p: &Plan| p.steps.iter().map(|s| s.metrics.eps_p).fold(0.0, f64::max);
-    eprintln!("Newton eps_p max: {:.2e} m, {:.2e} m", eps_p(&plan_off), eps_p(&plan_on));
+    eprintln!(
+        "Newton eps_p max: {:.2e} m, {:.2e} m",
+        eps_p(&plan_off),
+        eps_p(&plan_on)
+    );
     assert!(eps_p(&plan_on) <= 1e-12, "{}", eps_p(&plan_on));
     assert!((eps_p(&plan_on) - eps_p(&plan_off)).abs() <= 1e-12);
     // The master's tool follows the same path: only the arm's self-motion differs.
@@ -247,6 +256,19 @@ fn the_field_is_refused_where_it_can_do_nothing() {
     // No collision check at all.
     let m = message("[planner]\nclearance_gain = 1.0\n[collision]\ncheck = false\n");
     assert!(m.contains("no collision check"), "{m}");
+    // Pandas without link geometry: nothing to push.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/two-pandas-tray.toml"
+    ))
+    .unwrap()
+    .replace("../robots/panda.urdf", "panda-bare.urdf");
+    let text = format!("{text}\n[planner]\nclearance_gain = 1.0\n{}", obstacle());
+    let m = coop::error_chain(&Task::from_toml_str(&text, &robot_dir()).unwrap_err());
+    assert!(
+        m.contains("planner.clearance_gain") && m.contains("link geometry"),
+        "{m}"
+    );
     let m = message("[planner]\nclearance_gain = -1.0\n");
     assert!(
         m.contains("planner.clearance_gain") && m.contains("at least 0"),
