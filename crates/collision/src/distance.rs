@@ -98,8 +98,24 @@ fn signed(
             exact_depth(pose_a, a, pose_b, b)
         }
         GJKResult::Intersection => {
+            if !encloses_origin(&scratch.simplex) {
+                // GJK stops as soon as its simplex touches the origin; for a centrally
+                // symmetric difference (two coincident copies of one shape) that is a segment
+                // or triangle through it, from which EPA starts at distance 0 and stops at once
+                // (its stall test), reporting no depth: start it from a tetrahedron around the
+                // origin instead.
+                surround_origin(&pos12, sa, sb, &mut scratch.simplex);
+            }
             match scratch.epa.closest_points(&pos12, sa, sb, &scratch.simplex) {
-                Some((p1, p2, normal)) => (p2 - p1).dot(normal).min(0.0),
+                // The depth along EPA's normal: the support of the difference there, the
+                // length of a translation that separates the shapes (>= the true depth, equal
+                // when EPA converged), never less than EPA's face distance.
+                Some((p1, p2, normal)) => {
+                    let support = CsoPoint::from_shapes(&pos12, sa, sb, normal)
+                        .point
+                        .dot(normal);
+                    -support.max((p1 - p2).dot(normal)).max(0.0)
+                }
                 // EPA found no face (touching, or degenerate): the shapes meet.
                 None => 0.0,
             }
@@ -107,6 +123,63 @@ fn signed(
         // GJK did not converge: count the shapes as touching, never as apart.
         _ => 0.0,
     }
+}
+
+/// Whether GJK's final simplex is a tetrahedron with the origin strictly inside (farther than
+/// rounding from each face), the start EPA needs.
+fn encloses_origin(simplex: &VoronoiSimplex) -> bool {
+    if simplex.dimension() != 3 {
+        return false;
+    }
+    let p = |i: usize| simplex.point(i).point;
+    let scale = (0..4).map(|i| p(i).length()).fold(0.0, f64::max);
+    let tolerance = 1e-9 * scale.max(1e-3);
+    // For each face, the origin lies on the side of its plane where the fourth vertex is.
+    [[0, 1, 2, 3], [0, 1, 3, 2], [0, 2, 3, 1], [1, 2, 3, 0]]
+        .iter()
+        .all(|&[a, b, c, d]| {
+            let n = (p(b) - p(a)).cross(p(c) - p(a));
+            let length = n.length();
+            if length <= f64::EPSILON * scale * scale {
+                return false;
+            }
+            let side = n.dot(p(d) - p(a)).signum();
+            side * n.dot(-p(a)) / length > tolerance
+        })
+}
+
+/// Puts in `simplex` the support points of the difference along the four directions of a
+/// regular tetrahedron (turned until the four enclose the origin, for a difference that holds
+/// the origin inside: two overlapping shapes); left as it was if no turn does.
+fn surround_origin(
+    pos12: &Pose,
+    a: &dyn parry3d_f64::shape::SupportMap,
+    b: &dyn parry3d_f64::shape::SupportMap,
+    simplex: &mut VoronoiSimplex,
+) {
+    const CORNERS: [[f64; 3]; 4] = [
+        [1.0, 1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+    ];
+    let kept = simplex.clone();
+    for turn in 0..8 {
+        let rotation = parry3d_f64::math::Rotation::from_scaled_axis(Vector::new(
+            0.37 * turn as f64,
+            0.21 * turn as f64,
+            0.13 * turn as f64,
+        ));
+        let point = |k: usize| {
+            let dir = rotation * Vector::from(CORNERS[k]).normalize();
+            CsoPoint::from_shapes(pos12, a, b, dir)
+        };
+        simplex.reset(point(0));
+        if (1..4).all(|k| simplex.add_point(point(k))) && encloses_origin(simplex) {
+            return;
+        }
+    }
+    *simplex = kept;
 }
 
 /// Whether both shapes are of a kind.

@@ -210,3 +210,57 @@ proptest::proptest! {
         proptest::prop_assert!((d - gap).abs() < 1e-6, "check {d}, gap {gap}");
     }
 }
+
+/// The eight corners of a box of full extents `size`, centred, as a convex hull (a box that goes
+/// through GJK and EPA rather than the box-box closed form).
+fn box_hull(size: [f64; 3]) -> Shape {
+    let h = size.map(|s| s / 2.0);
+    let points = (0..8)
+        .map(|k| {
+            let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+            Vector3::new(sign(1) * h[0], sign(2) * h[1], sign(4) * h[2])
+        })
+        .collect();
+    Shape::ConvexHull { points }
+}
+
+/// Two identical boxes at the same pose: the smallest translation that separates them is along
+/// the axis of least extent, by half the two extents there (closed form: depth = min_i
+/// (h_a,i + h_b,i) for coincident centres and axes).
+#[test]
+fn coincident_boxes_are_as_deep_as_their_thinnest_axis() {
+    let size = [0.4, 0.3, 0.1];
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.3, -0.2, 0.5),
+        UnitQuaternion::from_euler_angles(0.3, -0.2, 0.7),
+    );
+    let depth = 0.1; // min_i (size_i / 2 + size_i / 2)
+    let boxes = clearance(Shape::Box { size }, pose, Shape::Box { size }, pose);
+    assert!((boxes + depth).abs() < 1e-9, "Box with Box: {boxes}");
+    let hulls = clearance(box_hull(size), pose, box_hull(size), pose);
+    assert!(
+        (hulls + depth).abs() < 1e-9,
+        "hull with hull (EPA): {hulls}"
+    );
+    let mixed = clearance(Shape::Box { size }, pose, box_hull(size), pose);
+    assert!((mixed + depth).abs() < 1e-9, "Box with hull (EPA): {mixed}");
+}
+
+/// Two coincident capsules of radius r: separated by a shift of 2r across their axis. Their
+/// difference is curved, where EPA stops on a polytope close to it: the depth reported is the
+/// support along EPA's normal, the length of a translation that does separate them, so it is
+/// never below the closed form, and within 1 mm of it (0.09 mm here).
+#[test]
+fn coincident_capsules_are_as_deep_as_their_diameter() {
+    let capsule = Shape::Capsule {
+        a: Vector3::new(0.0, 0.0, -0.3),
+        b: Vector3::new(0.0, 0.0, 0.3),
+        radius: 0.07,
+    };
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.2, 0.1, 0.4),
+        UnitQuaternion::from_euler_angles(0.5, 0.1, -0.4),
+    );
+    let d = clearance(capsule.clone(), pose, capsule, pose);
+    assert!(d <= -0.14 + 1e-12 && d > -0.14 - 1e-3, "{d}");
+}
