@@ -12,13 +12,45 @@
   Limits: the toolbox's qlim (rad).  Velocity: none published in the toolbox
   or another citable source; velocity="0" is a placeholder meaning "unknown".
   Effort values are placeholders.
+  Collision: each link with a `radius` in puma560.toml has that DH capsule, as
+  a <cylinder> between its two joint origins and a <sphere> at each end (their
+  union is the capsule; every URDF tool reads these three elements).  The radii
+  are fitted to Corke's link meshes (puma560.toml, docs/robots.md).
 -->
 <robot name="puma560">
   <link name="base_link"/>
   <link name="link_1"/>
-  <link name="link_2"/>
+  <link name="link_2">
+    <!-- the DH capsule of joint_2 (radius 0.167, fitted): joint_2 to joint_3, a2 = 0.4318 m along x -->
+    <collision>
+      <origin xyz="0.2159 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.167" length="0.4318"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.167"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.4318 0 0"/>
+      <geometry><sphere radius="0.167"/></geometry>
+    </collision>
+  </link>
   <link name="link_3"/>
-  <link name="link_4"/>
+  <link name="link_4">
+    <!-- the DH capsule of joint_4 (radius 0.063, fitted): joint_4 to joint_5 (wrist centre), d4 = 0.4318 m along z -->
+    <collision>
+      <origin xyz="0 0 0.2159" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.063" length="0.4318"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.063"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.4318"/>
+      <geometry><sphere radius="0.063"/></geometry>
+    </collision>
+  </link>
   <link name="link_5"/>
   <link name="link_6"/>
   <link name="flange"/>

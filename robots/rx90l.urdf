@@ -9,15 +9,75 @@
   to flange 0.085.  Limits and velocities: Staubli RX 90 data sheet (rad,
   rad/s).  Effort values are placeholders (no torque figures in our sources).
   Joint senses are a modelling choice, not checked against a Staubli controller.
+  Collision: each link with a `radius` in rx90l.toml has that DH capsule, as a
+  <cylinder> between its two joint origins and a <sphere> at each end (their
+  union is the capsule; every URDF tool reads these three elements).  The radii
+  are assumed, not measured (rx90l.toml, docs/robots.md).
 -->
 <robot name="staubli_rx90l">
   <link name="base_link"/>
-  <link name="link_1"/>
-  <link name="link_2"/>
+  <link name="link_1">
+    <!-- the DH capsule of joint_1 (radius 0.150, assumed): joint_1 to joint_2, 0.420 m along z -->
+    <collision>
+      <origin xyz="0 0 0.21" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.150" length="0.42"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.150"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.42"/>
+      <geometry><sphere radius="0.150"/></geometry>
+    </collision>
+  </link>
+  <link name="link_2">
+    <!-- the DH capsule of joint_2 (radius 0.167, assumed): joint_2 to joint_3, 0.450 m along z -->
+    <collision>
+      <origin xyz="0 0 0.225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.167" length="0.45"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.167"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.45"/>
+      <geometry><sphere radius="0.167"/></geometry>
+    </collision>
+  </link>
   <link name="link_3"/>
-  <link name="link_4"/>
+  <link name="link_4">
+    <!-- the DH capsule of joint_4 (radius 0.063, assumed): joint_4 (elbow) to joint_5 (wrist centre), 0.650 m along z -->
+    <collision>
+      <origin xyz="0 0 0.325" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.063" length="0.65"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.063"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.65"/>
+      <geometry><sphere radius="0.063"/></geometry>
+    </collision>
+  </link>
   <link name="link_5"/>
-  <link name="link_6"/>
+  <link name="link_6">
+    <!-- the DH capsule of joint_6 (radius 0.044, assumed): wrist centre to the flange, 0.085 m along z -->
+    <collision>
+      <origin xyz="0 0 0.0425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.044" length="0.085"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0"/>
+      <geometry><sphere radius="0.044"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.085"/>
+      <geometry><sphere radius="0.044"/></geometry>
+    </collision>
+  </link>
   <link name="flange"/>
   <joint name="joint_1" type="revolute">
     <parent link="base_link"/>
