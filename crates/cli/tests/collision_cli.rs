@@ -62,11 +62,17 @@ fn plan_json_gives_the_clearance_the_closest_pair_and_each_collision() {
 
 #[test]
 fn a_task_without_a_check_has_no_clearance_column_and_null_fields() {
-    let text = stdout(&coop(&["plan", "tasks/two-arms-bar.toml", "--steps", "40"]));
+    // The Panda's URDF has no <collision> elements, and the task asks for no check.
+    let text = stdout(&coop(&[
+        "plan",
+        "tasks/two-pandas-tray.toml",
+        "--steps",
+        "40",
+    ]));
     assert!(!text.contains("clearance"), "{text}");
     let run = &json(&coop(&[
         "plan",
-        "tasks/two-arms-bar.toml",
+        "tasks/two-pandas-tray.toml",
         "--steps",
         "40",
         "--json",
@@ -127,10 +133,11 @@ fn a_report_of_a_checked_task_has_the_clearance_figure_and_others_do_not() {
             .unwrap()
             .contains("clearance")
     );
+    // The Panda's URDF has no <collision> elements: no check, no figure.
     let plain = scratch("collision-report-none");
     stdout(&coop(&[
         "report",
-        "tasks/two-arms-bar.toml",
+        "tasks/two-pandas-tray.toml",
         "--steps",
         "40",
         "--mode",

@@ -34,12 +34,35 @@ fn the_scene_has_the_arms_object_obstacle_and_floor_and_leaves_out_what_may_touc
 
 #[test]
 fn a_task_without_collision_data_has_no_check() {
+    // The Panda's URDF has no <collision> elements, and the task asks for no check.
     let task = coop::load_task(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../tasks/two-arms-bar.toml"
+        "/../../tasks/two-pandas-tray.toml"
     ))
     .unwrap();
     assert!(task.scene().is_none());
+}
+
+#[test]
+fn the_paper_task_is_checked_with_the_arms_radii_and_its_forearms_clear_the_plate() {
+    // robots/rx90l.toml gives radii, so the paper task is checked without asking. Each
+    // forearm's capsule (radius 0.063 m) ends at the wrist centre, 0.085 m behind the flange
+    // that presses on the plate's edge face: 22 mm at every instant, the closest approach.
+    let task = coop::load_task(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/paper-rx90l.toml"
+    ))
+    .unwrap();
+    assert!(task.scene().is_some());
+    let run = task.plan(400, coop::planner::Mode::Newton).unwrap();
+    let report = run.collisions.unwrap();
+    assert!(report.collisions.is_empty(), "{report:?}");
+    assert!(
+        (report.min_clearance - (0.085 - 0.063)).abs() < 1e-9,
+        "{report:?}"
+    );
+    let (a, b, _) = report.closest.unwrap();
+    assert!(a.ends_with("/link_4") && b == "object", "{a} {b}");
 }
 
 #[test]
