@@ -10,7 +10,7 @@ use parry3d_f64::query::{
     epa::EPA,
     gjk::{self, CsoPoint, GJKResult, VoronoiSimplex},
 };
-use parry3d_f64::shape::Shape;
+use parry3d_f64::shape::{Segment, Shape, SupportMap};
 
 use crate::convert::pose;
 use crate::scene::Prepared;
@@ -25,10 +25,14 @@ pub(crate) fn lower_bound(
 ) -> f64 {
     let centre = |x: &Prepared, frame: &Isometry3<f64>| frame * Point3::from(x.sphere.centre);
     match (a.floor, b.floor) {
-        (true, true) => f64::INFINITY,
-        (true, false) => height(world_from_a, &centre(b, world_from_b)) - b.sphere.radius,
-        (false, true) => height(world_from_b, &centre(a, world_from_a)) - a.sphere.radius,
-        (false, false) => {
+        (Some(_), Some(_)) => f64::INFINITY,
+        (Some(plane), None) => {
+            height(&(world_from_a * plane), &centre(b, world_from_b)) - b.sphere.radius
+        }
+        (None, Some(plane)) => {
+            height(&(world_from_b * plane), &centre(a, world_from_a)) - a.sphere.radius
+        }
+        (None, None) => {
             (centre(a, world_from_a) - centre(b, world_from_b)).norm()
                 - a.sphere.radius
                 - b.sphere.radius
@@ -36,7 +40,7 @@ pub(crate) fn lower_bound(
     }
 }
 
-/// A point's height above the floor placed at `world_from_floor` (its z = 0 plane).
+/// A point's height above the floor's plane placed at `world_from_floor` (its z = 0 plane).
 fn height(world_from_floor: &Isometry3<f64>, point: &Point3<f64>) -> f64 {
     (world_from_floor.inverse() * point).z
 }
@@ -86,6 +90,21 @@ fn signed(
     };
     let pos12 = pose_a.inv_mul(pose_b);
     let dir = pos12.translation.try_normalize().unwrap_or(Vector::X);
+    // Rounded shapes are measured by their cores first: GJK ends in a few iterations on a
+    // segment or a point, where on a capsule's or a ball's curved support map it creeps to its
+    // tolerance. Apart cores give the exact signed distance of the Minkowski sums, depth
+    // included: (ra + rb) - |core_a - core_b|.
+    let ((ca, ra), (cb, rb)) = (core(a, sa), core(b, sb));
+    if ra > 0.0 || rb > 0.0 {
+        scratch
+            .simplex
+            .reset(CsoPoint::from_shapes(&pos12, ca, cb, dir));
+        if let GJKResult::ClosestPoints(p1, p2, _) =
+            gjk::closest_points(&pos12, ca, cb, f64::MAX, true, &mut scratch.simplex)
+        {
+            return (p1 - p2).length() - ra - rb;
+        }
+    }
     scratch
         .simplex
         .reset(CsoPoint::from_shapes(&pos12, sa, sb, dir));
@@ -153,8 +172,8 @@ fn encloses_origin(simplex: &VoronoiSimplex) -> bool {
 /// the origin inside: two overlapping shapes); left as it was if no turn does.
 fn surround_origin(
     pos12: &Pose,
-    a: &dyn parry3d_f64::shape::SupportMap,
-    b: &dyn parry3d_f64::shape::SupportMap,
+    a: &dyn SupportMap,
+    b: &dyn SupportMap,
     simplex: &mut VoronoiSimplex,
 ) {
     const CORNERS: [[f64; 3]; 4] = [
@@ -180,6 +199,22 @@ fn surround_origin(
         }
     }
     *simplex = kept;
+}
+
+/// A shape as a core and the radius swept around it: a capsule's segment, a ball's centre (as a
+/// segment of length 0), or the shape itself with radius 0.
+fn core<'a>(shape: &'a dyn Shape, support: &'a dyn SupportMap) -> (&'a dyn SupportMap, f64) {
+    const CENTRE: Segment = Segment {
+        a: Vector::ZERO,
+        b: Vector::ZERO,
+    };
+    if let Some(capsule) = shape.as_capsule() {
+        (&capsule.segment, capsule.radius)
+    } else if let Some(ball) = shape.as_ball() {
+        (&CENTRE, ball.radius)
+    } else {
+        (support, 0.0)
+    }
 }
 
 /// Whether both shapes are of a kind.
