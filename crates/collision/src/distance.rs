@@ -225,6 +225,13 @@ fn both(a: &dyn Shape, b: &dyn Shape, kind: impl Fn(&dyn Shape) -> bool) -> bool
 /// The (negative) signed distance of two overlapping shapes by parry's contact query, for the
 /// pairs it solves in closed form (spheres, boxes by separating axes, a half-space).
 fn exact_depth(pose_a: &Pose, a: &dyn Shape, pose_b: &Pose, b: &dyn Shape) -> f64 {
+    // The half-space first: parry 0.31's support-map-first order hands the half-space query
+    // the pose it needs uninverted, which puts the floor elsewhere.
+    let ((pose_a, a), (pose_b, b)) = if b.as_halfspace().is_some() {
+        ((pose_b, b), (pose_a, a))
+    } else {
+        ((pose_a, a), (pose_b, b))
+    };
     query::contact(pose_a, a, pose_b, b, 0.0)
         .ok()
         .flatten()

@@ -145,7 +145,8 @@ impl<'s> ClearanceGradient<'s> {
             let so_far = best.map_or(f64::INFINITY, |(n, _)| n.distance);
             // The sphere bound of the floor reads its height from the frame, not from its
             // part's pose (where a task puts it): measured always.
-            if !fixed.floor && lower_bound(body, &world_from_a, fixed, &identity) >= so_far {
+            if fixed.floor.is_none() && lower_bound(body, &world_from_a, fixed, &identity) >= so_far
+            {
                 continue;
             }
             let scratch = (&mut self.simplex, &mut self.epa);

@@ -118,6 +118,31 @@ fn the_floor_is_a_half_space_at_its_height() {
     assert!((d - 0.05).abs() < 1e-12, "{d}");
 }
 
+/// Below a raised floor the depth is the height under it (closed form), for a sphere and a box,
+/// with the floor as either body of the pair.
+#[test]
+fn under_a_raised_floor_the_depth_is_the_height_below_it() {
+    let floor = at(0.3, 0.1, 0.5);
+    let sphere = || Shape::Sphere { radius: 0.1 };
+    let cube = || Shape::Box { size: [0.2; 3] };
+    for (shape, centre_z, depth) in [(sphere(), 0.3, 0.3), (cube(), 0.35, 0.25)] {
+        let d = clearance(
+            shape.clone(),
+            at(0.5, -0.3, centre_z),
+            Shape::HalfSpace,
+            floor,
+        );
+        assert!((d + depth).abs() < 1e-12, "{shape:?}: {d}");
+        let d = clearance(
+            Shape::HalfSpace,
+            floor,
+            shape.clone(),
+            at(0.5, -0.3, centre_z),
+        );
+        assert!((d + depth).abs() < 1e-12, "{shape:?}, floor first: {d}");
+    }
+}
+
 #[test]
 fn bad_sizes_name_the_body() {
     let arm = coop_collision::SceneArm {

@@ -324,7 +324,17 @@ fn write_object_and_motion(s: &mut String, g: &RingGeometry) -> std::fmt::Result
     writeln!(s, "translation = [0.0, 0.0, {LIFT}]")?;
     writeln!(s, "axis = [0.0, 0.0, 1.0]")?;
     writeln!(s, "angle_deg = {}", num(g.turn_deg))?;
-    writeln!(s, "frame = \"world\"")
+    writeln!(s, "frame = \"world\"")?;
+    writeln!(s)?;
+    // The object is a box (docs/collisions.md): the disc's bounding box, whose corners run
+    // through the wrists of the arms at its diagonals, which a disc would clear.
+    writeln!(
+        s,
+        "# The disc is drawn and checked as its bounding box, whose corners run through the wrists \
+         of the\n# arms at its diagonals: the collision check is off until the object can be a disc."
+    )?;
+    writeln!(s, "[collision]")?;
+    writeln!(s, "check = false")
 }
 
 fn radius_is_default(g: &RingGeometry) -> bool {
