@@ -10,7 +10,7 @@ use coop_se3::Isometry3;
 use crate::body::Attachment;
 use crate::distance::{Scratch, lower_bound, signed_distance};
 use crate::error::CollisionError;
-use crate::report::{Accumulator, CollisionReport};
+use crate::report::{Accumulator, CollisionReport, in_contact};
 use crate::scene::Scene;
 
 /// The reported smallest clearance is exact to this fraction: a pair whose lower bound stays
@@ -129,6 +129,45 @@ impl<'s> Checker<'s> {
         &mut self,
         q: &[Q],
     ) -> Result<Option<f64>, CollisionError> {
+        self.place_inside(q)?;
+        let mut smallest: Option<f64> = None;
+        for p in 0..self.scene.pairs.len() {
+            let d = self.distance_inside(p);
+            smallest = Some(smallest.map_or(d, |s| s.min(d)));
+        }
+        Ok(smallest)
+    }
+
+    /// The pairs in contact at the configurations `q` (closer than the margin: a collision as
+    /// [`CollisionReport::collisions`] counts one), as positions of their two bodies in the
+    /// scene's body list ([`Scene::new`]'s order), written into `out` (cleared first); measured
+    /// exactly, apart from the plan being checked, as [`Checker::clearance_at`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Checker::visit`] (`out` is left empty then).
+    pub fn contacts_at<Q: AsRef<[f64]>>(
+        &mut self,
+        q: &[Q],
+        out: &mut Vec<(usize, usize)>,
+    ) -> Result<(), CollisionError> {
+        out.clear();
+        self.place_inside(q)?;
+        let margin = self.scene.margin;
+        for p in 0..self.scene.pairs.len() {
+            let (a, b) = self.scene.pairs[p];
+            let (pa, pb) = (self.frame(a, At::Inside), self.frame(b, At::Inside));
+            // The spheres settle most pairs: the bodies are at least this far apart.
+            let rough = lower_bound(&self.scene.bodies[a], &pa, &self.scene.bodies[b], &pb);
+            if rough <= margin && in_contact(self.distance_inside(p), margin) {
+                out.push((a, b));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every arm's forward kinematics at `q` into the workspaces of [`At::Inside`].
+    fn place_inside<Q: AsRef<[f64]>>(&mut self, q: &[Q]) -> Result<(), CollisionError> {
         self.fits(q)?;
         for (arm, (ws, v)) in self.inside.iter_mut().zip(q).enumerate() {
             let model = &self.scene.arms[arm].model;
@@ -140,14 +179,15 @@ impl<'s> Checker<'s> {
                 }
             })?;
         }
-        let mut smallest: Option<f64> = None;
-        for &(a, b) in &self.scene.pairs {
-            let (pa, pb) = (self.frame(a, At::Inside), self.frame(b, At::Inside));
-            let (ba, bb) = (&self.scene.bodies[a], &self.scene.bodies[b]);
-            let d = signed_distance(ba, &pa, bb, &pb, &mut self.scratch);
-            smallest = Some(smallest.map_or(d, |s| s.min(d)));
-        }
-        Ok(smallest)
+        Ok(())
+    }
+
+    /// Pair `p`'s exact signed distance at the configurations [`Checker::place_inside`] set.
+    fn distance_inside(&mut self, p: usize) -> f64 {
+        let (a, b) = self.scene.pairs[p];
+        let (pa, pb) = (self.frame(a, At::Inside), self.frame(b, At::Inside));
+        let (ba, bb) = (&self.scene.bodies[a], &self.scene.bodies[b]);
+        signed_distance(ba, &pa, bb, &pb, &mut self.scratch)
     }
 
     /// [`CollisionError::Configuration`] for the first arm whose vector in `q` is missing, extra

@@ -33,6 +33,12 @@ pub struct CollisionReport {
     pub evaluations: u64,
 }
 
+/// Whether a pair at signed distance `d` is in contact: closer than `margin`, or at it when
+/// the margin is positive (a zero margin is touching only when the bodies overlap).
+pub(crate) fn in_contact(d: f64, margin: f64) -> bool {
+    d < margin || (d == margin && margin > 0.0)
+}
+
 #[derive(Clone, Copy, Debug)]
 struct Span {
     t_first: f64,
@@ -67,7 +73,7 @@ impl Accumulator {
             self.min = d;
             self.closest = Some((p, t));
         }
-        if d < margin || (d == margin && margin > 0.0) {
+        if in_contact(d, margin) {
             let depth = margin - d;
             let span = self.spans[p].get_or_insert(Span {
                 t_first: t,

@@ -5,7 +5,7 @@
 use coop_se3::{Isometry3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 
-use crate::convert::vector;
+use crate::convert::{vector, vector3};
 use crate::error::CollisionError;
 
 /// A body's geometry in its own frame (metres).
@@ -118,6 +118,20 @@ impl Shape {
                 identity,
             ),
         })
+    }
+
+    /// The faces of a [`Shape::ConvexHull`] as the check measures it (parry's hull of its
+    /// points): the hull's vertices and its triangles (indices into them, counter-clockwise
+    /// seen from outside), for drawing; `None` for another shape or a hull that is degenerate
+    /// (which [`Shape::parry`] refuses).
+    pub fn hull_triangles(&self) -> Option<(Vec<Vector3<f64>>, Vec<[u32; 3]>)> {
+        let Shape::ConvexHull { points } = self else {
+            return None;
+        };
+        let points: Vec<_> = points.iter().map(vector).collect();
+        let hull = SharedShape::convex_hull(&points)?;
+        let (vertices, triangles) = hull.as_convex_polyhedron()?.to_trimesh();
+        Some((vertices.into_iter().map(vector3).collect(), triangles))
     }
 
     /// A sphere around the shape (not the smallest for every shape, always holding it; of

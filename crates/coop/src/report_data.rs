@@ -9,7 +9,7 @@ use coop_se3::{Isometry3, Vector3};
 use nalgebra::Point3;
 
 use crate::task::Task;
-use coop_collision::Checker;
+use coop_collision::{Checker, CollisionReport};
 
 /// Instants of the 3D animation of `report.html`, evenly spread from t = 0 to t_f (each one
 /// the plan's state at that instant, not an interpolation).
@@ -41,6 +41,9 @@ pub struct Frame {
     pub desired_world_from_master_grasp: Isometry3<f64>,
     /// Reached by a step damped and slowed near a singularity.
     pub degraded: bool,
+    /// The pairs in contact at exactly this instant (closer than the collision margin), as
+    /// positions of their bodies in [`Task::collision_bodies`]; empty without a check.
+    pub contacts: Vec<(usize, usize)>,
 }
 
 /// What [`record`] keeps of a run.
@@ -85,6 +88,8 @@ pub struct Series {
     pub summary: Option<RunSummary>,
     /// The first joint limit crossed, as `coop check` words it.
     pub violation: Option<String>,
+    /// The collision check's findings (`None` for a task without a check).
+    pub collisions: Option<CollisionReport>,
 }
 
 /// Plans `task` for `n` steps in `mode` and records what the figures show of it, in `detail`.
@@ -117,6 +122,7 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
         frames: Vec::new(),
         summary: None,
         violation: None,
+        collisions: None,
     };
     let snapshot_steps = spread(SNAPSHOTS, total, everything);
     let frame_steps = spread(ANIMATION_FRAMES.min(total + 1), total, everything);
@@ -138,6 +144,11 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
         }
         if frame_steps.get(next_frame) == Some(&step.step) {
             next_frame += 1;
+            let mut contacts = Vec::new();
+            // As below: the planner's configurations fit the scene's arms.
+            if let Some(c) = checker.as_mut() {
+                let _ = c.contacts_at(step.q, &mut contacts);
+            }
             series.frames.push(Frame {
                 t: step.t,
                 eps_p_mm: step.metrics.eps_p * 1e3,
@@ -145,6 +156,7 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
                 q: step.q.to_vec(),
                 desired_world_from_master_grasp: *step.desired_world_from_master_grasp,
                 degraded: step.degraded,
+                contacts,
             });
         }
         bin_p = bin_p.max(step.metrics.eps_p * 1e3);
@@ -173,6 +185,7 @@ pub fn record(task: &Task, n: usize, mode: Mode, detail: Detail) -> Result<Serie
         .first_violation()
         .map(|v| task.describe_violation(v));
     series.summary = Some(run.summary);
+    series.collisions = run.collisions;
     Ok(series)
 }
 

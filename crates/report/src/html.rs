@@ -19,6 +19,7 @@ use coop::files::{AtomicFile, FileError};
 use coop::report_data::Series;
 use coop::task::Task;
 
+use crate::contacts_html::{clearance_cell, contact_list};
 use crate::modules::{THREE_VERSION, packed_modules};
 use crate::scene::{Scene, scene, write_script_json};
 use crate::{REPORT_HTML, ReportError};
@@ -32,7 +33,7 @@ const STYLE: &str = include_str!("../assets/report/report.css");
 const SVG_NAMESPACE: &str = " xmlns=\"http://www.w3.org/2000/svg\"";
 
 /// Text for HTML element content and attribute values.
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -94,11 +95,16 @@ fn summary_tables(task: &Task) -> String {
 
 /// One row per run: errors, conditioning and the joint-limit check.
 fn results_table(task: &Task, runs: &[Series]) -> String {
+    let checked = task.collision.is_some();
     let mut html = String::from(
         "<table><thead><tr><th>mode</th><th>N</th><th>max eps_p (mm)</th>\
          <th>final eps_p (mm)</th><th>max eps_o (deg)</th><th>smallest sigma_min (m)</th>\
-         <th>joint limits</th></tr></thead><tbody>",
+         <th>joint limits</th>",
     );
+    if checked {
+        html += "<th>clearance (mm)</th>";
+    }
+    html += "</tr></thead><tbody>";
     for run in runs {
         let Some(summary) = &run.summary else {
             continue;
@@ -114,9 +120,14 @@ fn results_table(task: &Task, runs: &[Series]) -> String {
             Some(v) => format!("<span class=\"bad\">crossed: {}</span>", escape(v)),
             None => "within".to_owned(),
         };
+        let clearance = match clearance_cell(run) {
+            Some(cell) => format!("<td>{cell}</td>"),
+            None if checked => "<td></td>".to_owned(),
+            None => String::new(),
+        };
         let _ = write!(
             html,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{clearance}</tr>",
             run.mode,
             run.n,
             format_mm(metrics.eps_p.max * 1e3),
@@ -250,7 +261,8 @@ impl Page<'_> {
 </div>
 <p class="hint">Drag to orbit, wheel to zoom, right-drag to pan. Poses are the plan's own
 (forward kinematics of the planned joints at {frames} instants); the box rides on the desired
-master grasp.</p>
+master grasp (with a collision check, on the master's tool, as the check places it).</p>
+{contacts}
 <h2>Figures</h2>
 <div id="figures">
 "#,
@@ -260,6 +272,12 @@ master grasp.</p>
             results = results_table(task, self.runs),
             run = escape(&self.last.label),
             frames = self.scene.frames,
+            contacts = contact_list(
+                self.last,
+                &self.scene.bodies,
+                &self.scene.contacts,
+                &self.last.frames.iter().map(|f| f.t).collect::<Vec<_>>()
+            ),
         )?;
         for name in self.svgs {
             self.figure(out, name)?;

@@ -7,7 +7,9 @@
 
 #![deny(missing_docs)]
 
+mod bodies;
 mod chart;
+mod contacts_html;
 mod error;
 mod figures;
 mod html;
@@ -15,6 +17,8 @@ mod modules;
 mod palette;
 mod png;
 mod scene;
+#[cfg(test)]
+mod scene_tests;
 mod snapshots;
 mod write;
 

@@ -6,7 +6,10 @@
 //! - `points`: per frame, per arm, x, y, z of its base, each joint origin and its tool point
 //!   (`arms[i].points` of them), `f32` (m);
 //! - `tools`: per frame, per arm, the tool pose as x, y, z, qx, qy, qz, qw, `f32`;
-//! - `object` (absent without an `[object] size`): per frame, the box's pose, the same 7 `f32`.
+//! - `object` (absent without an `[object] size`): per frame, the box's pose, the same 7 `f32`;
+//! - `bodies`, `links`, `contacts`: the collision check's bodies with their shapes, the link
+//!   frames' rotations per frame (`f32`), and the pairs in contact with the frames they are in
+//!   contact at ([`crate::bodies`]); empty for a task without a check.
 //!
 //! `f32` keeps 24 bits: a position within 4 m of the world origin to 0.25 um, a quaternion
 //! component to 6e-8, far below what a screen shows, at a quarter of JSON's bytes. `degraded`
@@ -25,6 +28,7 @@ use coop::task::Task;
 use serde::Serialize;
 
 use crate::ReportError;
+use crate::bodies::{SceneBody, SceneContact, bodies, pack_links};
 use crate::palette::{hex, palette};
 
 #[derive(Serialize)]
@@ -53,30 +57,43 @@ pub(crate) struct Scene<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     object: Option<String>,
     degraded: Vec<usize>,
+    /// The collision check's bodies (none without a check).
+    pub(crate) bodies: Vec<SceneBody>,
+    #[serde(skip_serializing_if = "String::is_empty")]
+    links: String,
+    /// The pairs that collided in this run, with the frames they are in contact at.
+    pub(crate) contacts: Vec<SceneContact>,
 }
 
-/// Numbers as little-endian bytes, `f64` or `f32`.
+/// Numbers as little-endian bytes, `f64`, `f32` or `u32`.
 #[derive(Default)]
-struct Packed(Vec<u8>);
+pub(crate) struct Packed(Vec<u8>);
 
 impl Packed {
-    fn f64(&mut self, x: f64) {
+    pub(crate) fn f64(&mut self, x: f64) {
         self.0.extend_from_slice(&x.to_le_bytes());
     }
 
-    fn f32s(&mut self, xs: impl IntoIterator<Item = f64>) {
+    pub(crate) fn f32s(&mut self, xs: impl IntoIterator<Item = f64>) {
         for x in xs {
             // Rounding to the nearest f32 is the point (module doc).
             self.0.extend_from_slice(&(x as f32).to_le_bytes());
         }
     }
 
-    fn base64(&self) -> String {
+    pub(crate) fn u32s(&mut self, xs: impl IntoIterator<Item = u32>) {
+        for x in xs {
+            self.0.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+
+    pub(crate) fn base64(&self) -> String {
         BASE64.encode(&self.0)
     }
 }
 
-fn pose7(pose: &Isometry3<f64>) -> [f64; 7] {
+/// x, y, z, qx, qy, qz, qw of a pose.
+pub(crate) fn pose7(pose: &Isometry3<f64>) -> [f64; 7] {
     let (p, q) = (pose.translation.vector, pose.rotation.coords);
     [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
 }
@@ -92,7 +109,9 @@ pub(crate) fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, Re
         mut points,
         mut tools,
         mut poses,
+        mut links,
     ] = std::array::from_fn(|_| Packed::default());
+    let drawn = bodies(task, &run.frames, run.collisions.as_ref());
     let mut counts = vec![0; task.arms.len()];
     let mut degraded = Vec::new();
     for (k, f) in run.frames.iter().enumerate() {
@@ -101,6 +120,7 @@ pub(crate) fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, Re
             points.f32s(joints.iter().flat_map(|p| [p.x, p.y, p.z]));
             tools.f32s(pose7(tool));
         }
+        pack_links(task, &ws, &drawn.slots, &mut links);
         if let Some((offset, _)) = &object {
             poses.f32s(pose7(&(f.desired_world_from_master_grasp * offset)));
         }
@@ -135,6 +155,9 @@ pub(crate) fn scene<'a>(task: &'a Task, run: &'a Series) -> Result<Scene<'a>, Re
         tools: tools.base64(),
         object: object.map(|_| poses.base64()),
         degraded,
+        bodies: drawn.bodies,
+        links: links.base64(),
+        contacts: drawn.contacts,
     })
 }
 

@@ -1,7 +1,9 @@
 // The browser test of report.html (issue "Pictures", acceptance): open the page from a file://
 // URL in headless Chromium with the network off, fail on any console error, page error or
 // request that is not the page itself or a data: URL, then play the animation, move the slider
-// and check that the canvas draws something, and something different at another instant.
+// and check that the canvas draws something, and something different at another instant; then
+// that the collision check's obstacles are meshes in the scene and that a colliding body is
+// red inside its contact interval and not outside it.
 //
 // Usage: node report.test.mjs REPORT.html [SCREENSHOT.png]   (run by .ci/browser-test)
 import { chromium } from 'playwright-core';
@@ -99,13 +101,66 @@ try {
   }
   if (changed < 100) fail(`t = 0 and t_f look the same (${changed} pixels differ)`);
 
+  // The collision check's bodies: every obstacle and the floor is a mesh in the scene, and a
+  // body of a colliding pair is red at a frame inside the check's contact interval, and not at
+  // a frame outside every interval it has (COOP_EXPECT_CONTACT=1: the page must show one).
+  const data = await page.evaluate(() => JSON.parse(document.getElementById('coop-data').textContent));
+  const describe = (name) => page.evaluate((n) => window.coopViewer.describe(n), name);
+  const times = await page.evaluate(() => window.coopViewer.times);
+  const at = async (k) => {
+    await slider.fill(String(k));
+    return measure();
+  };
+  const reddish = (m) => {
+    let n = 0;
+    for (let k = 0; k < m.pixels.length; k += 4) {
+      if (m.pixels[k] > 200 && m.pixels[k + 1] < 90 && m.pixels[k + 2] < 90) n++;
+    }
+    return n;
+  };
+  let fixed = 0;
+  for (const body of data.bodies.filter((b) => b.role === 'obstacle' || b.role === 'floor')) {
+    const d = await describe(body.name);
+    if (!d?.inScene || d.meshes < 1 || d.vertices < 4) {
+      fail(`${body.name} is not drawn: ${JSON.stringify(d)}`);
+    }
+    fixed++;
+  }
+  let shownContacts = 0;
+  for (const contact of data.contacts.filter((c) => c.t_first !== undefined)) {
+    const inside = times.findIndex((t) => t >= contact.t_first && t <= contact.t_last);
+    if (inside < 0) continue; // between the instants shown: drawn at none (the page says so)
+    for (const body of [contact.a, contact.b]) {
+      const name = data.bodies[body].name;
+      const intervals = data.contacts.filter((c) => c.a === body || c.b === body);
+      const outside = times.findIndex((t) => intervals.every((c) => t < c.t_first || t > c.t_last));
+      const hot = await at(inside);
+      const d = await describe(name);
+      if (!d.red || d.colour !== d.contactColour) {
+        fail(`${name} is not red at t = ${times[inside]} s, inside its contact ${contact.t_first} to ${contact.t_last} s`);
+      }
+      if (outside < 0) continue;
+      const cold = await at(outside);
+      const e = await describe(name);
+      if (e.red || e.colour === e.contactColour) fail(`${name} is red at t = ${times[outside]} s, outside its contacts`);
+      if (!(reddish(hot) > reddish(cold) + 200)) {
+        fail(`the contact adds no red pixels: ${reddish(hot)} at t = ${times[inside]} s, ${reddish(cold)} at ${times[outside]} s`);
+      }
+    }
+    shownContacts++;
+  }
+  if (process.env.COOP_EXPECT_CONTACT === '1' && shownContacts === 0) {
+    fail('the page shows no collision, though the task has one');
+  }
+
   if (screenshotPath) {
     await page.locator("#viewer").scrollIntoViewIfNeeded();
     await page.screenshot({ path: screenshotPath });
   }
   console.log(
     `report.html: ${frames} frames; after play: "${playedText}"; at the end: "${lastText}"; ` +
-      `canvas ${end.colours} colours, ${(100 * end.drawn).toFixed(1)} % drawn, ${changed} pixels moved`,
+      `canvas ${end.colours} colours, ${(100 * end.drawn).toFixed(1)} % drawn, ${changed} pixels moved; ` +
+      `${data.bodies.length} bodies (${fixed} obstacles and floor), ${shownContacts} contacts shown red`,
   );
 } catch (e) {
   fail(`the test stopped: ${e.message.split('\n')[0]}`);

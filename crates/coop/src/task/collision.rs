@@ -327,7 +327,6 @@ impl Task {
     /// the master's tool), or `None` when the task has no check.
     pub fn scene(&self) -> Option<Result<Scene, CollisionError>> {
         let setup = self.collision.as_ref()?;
-        let master = self.system.master();
         let arms: Vec<SceneArm> = self
             .system
             .arms()
@@ -339,6 +338,16 @@ impl Task {
                 world_from_base: a.world_from_base,
             })
             .collect();
+        let bodies = self.collision_bodies()?;
+        Some(Scene::new(arms, &bodies, &setup.allow, setup.margin))
+    }
+
+    /// The bodies of [`Task::scene`], in its order (the positions [`coop_collision::Checker::
+    /// contacts_at`] gives): the arms' links and tools, the object (on the master's tool),
+    /// the obstacles, the floor; `None` when the task has no check.
+    pub fn collision_bodies(&self) -> Option<Vec<Body>> {
+        let setup = self.collision.as_ref()?;
+        let master = self.system.master();
         let mut bodies = setup.arm_bodies.clone();
         if let Some((world_from_object, shape)) = &setup.object {
             // Where the master's tool is at t = 0, the object rides on it.
@@ -360,6 +369,6 @@ impl Task {
                 parts: vec![(Isometry3::translation(0.0, 0.0, height), Shape::HalfSpace)],
             });
         }
-        Some(Scene::new(arms, &bodies, &setup.allow, setup.margin))
+        Some(bodies)
     }
 }

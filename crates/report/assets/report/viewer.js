@@ -25,6 +25,15 @@ const epsO = unpack(data.eps_o_deg, 8);
 const points = unpack(data.points, 4);
 const tools = unpack(data.tools, 4);
 const poses = data.object ? unpack(data.object, 4) : null;
+const links = data.links ? unpack(data.links, 4) : new Float64Array(0);
+const slots = data.links ? links.length / (4 * count) : 0;
+function unpackIndices(base64) {
+  const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+  const view = new DataView(bytes.buffer);
+  const values = new Uint32Array(bytes.length / 4);
+  for (let k = 0; k < values.length; k++) values[k] = view.getUint32(4 * k, true);
+  return values;
+}
 const degraded = new Set(data.degraded);
 // Where each arm's points start within a frame, and how many numbers a frame has.
 const starts = [];
@@ -59,14 +68,108 @@ const sun = new THREE.DirectionalLight(0xffffff, 1.6);
 sun.position.set(3, -4, 6);
 scene.add(sun);
 
-// The scene's extent over the whole plan: camera, grid and joint sizes follow it.
+// The collision check's bodies (crates/report/src/bodies.rs): each a group of its shapes in
+// its frame, placed per frame as its link, tool or fixed frame; drawn red at the frames where
+// the check, measuring exactly at that instant, finds it in contact.
+const CONTACT = 0xff1a1a;
+const BODY_COLOURS = { link: 0xaab4be, tool: 0x8f9aa6, object: 0xd8b070, obstacle: 0x6f7c88, floor: 0xc3c9cf };
+const BODY_OPACITY = { link: 0.45, tool: 0.6, object: 0.85, obstacle: 0.8, floor: 0.3 };
+const yAxis = new THREE.Vector3(0, 1, 0);
+function partMesh(part, material) {
+  let geometry;
+  const mesh = new THREE.Mesh(undefined, material);
+  const inner = new THREE.Object3D(); // the shape's own turn (cylinder, capsule) inside its pose
+  switch (part.shape) {
+    case 'box':
+      geometry = new THREE.BoxGeometry(...part.size);
+      break;
+    case 'sphere':
+      geometry = new THREE.SphereGeometry(part.radius, 24, 16);
+      break;
+    case 'cylinder':
+      geometry = new THREE.CylinderGeometry(part.radius, part.radius, part.length, 24);
+      mesh.rotation.x = Math.PI / 2; // three's cylinder runs along y, the check's along z
+      break;
+    case 'capsule': {
+      const a = new THREE.Vector3(...part.a);
+      const b = new THREE.Vector3(...part.b);
+      const length = a.distanceTo(b);
+      geometry = new THREE.CapsuleGeometry(part.radius, length, 6, 16);
+      mesh.position.copy(a).add(b).multiplyScalar(0.5);
+      if (length > 1e-12) mesh.quaternion.setFromUnitVectors(yAxis, b.clone().sub(a).divideScalar(length));
+      break;
+    }
+    case 'hull': {
+      geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(unpack(part.vertices, 4)), 3));
+      geometry.setIndex(new THREE.BufferAttribute(unpackIndices(part.triangles), 1));
+      geometry = geometry.toNonIndexed(); // flat faces
+      geometry.computeVertexNormals();
+      break;
+    }
+    default:
+      return null; // the floor is drawn once the scene's extent is known
+  }
+  mesh.geometry = geometry;
+  inner.add(mesh);
+  inner.position.set(part.pose[0], part.pose[1], part.pose[2]);
+  inner.quaternion.set(part.pose[3], part.pose[4], part.pose[5], part.pose[6]);
+  return inner;
+}
+const bodies = data.bodies.map((body) => {
+  const material = new THREE.MeshStandardMaterial({
+    color: BODY_COLOURS[body.role], roughness: 0.7, transparent: true,
+    opacity: BODY_OPACITY[body.role], depthWrite: body.role !== 'link' && body.role !== 'floor',
+    side: body.role === 'floor' ? THREE.DoubleSide : THREE.FrontSide,
+  });
+  const group = new THREE.Group();
+  group.name = body.name;
+  for (const part of body.parts) {
+    const mesh = partMesh(part, material);
+    if (mesh) group.add(mesh);
+  }
+  if (body.attach.kind === 'fixed') {
+    const p = body.attach.pose;
+    group.position.set(p[0], p[1], p[2]);
+    group.quaternion.set(p[3], p[4], p[5], p[6]);
+  }
+  scene.add(group);
+  return { body, group, material, red: false };
+});
+const objectBody = bodies.some((b) => b.body.role === 'object');
+// Per frame, the bodies in contact (from each pair's frame ranges).
+const contactAt = Array.from({ length: count }, () => new Set());
+const pairsAt = Array.from({ length: count }, () => []);
+for (const contact of data.contacts) {
+  for (const [first, last] of contact.frames) {
+    for (let k = first; k <= last; k++) {
+      contactAt[k].add(contact.a).add(contact.b);
+      pairsAt[k].push(contact);
+    }
+  }
+}
+
+// The scene's extent over the whole plan and the fixed bodies: camera, grid and joint sizes
+// follow it.
 const box = new THREE.Box3();
 const point = new THREE.Vector3();
 for (let k = 0; k < points.length; k += 3) {
   box.expandByPoint(point.set(points[k], points[k + 1], points[k + 2]));
 }
+for (const b of bodies) {
+  if (b.body.attach.kind === 'fixed' && b.group.children.length) box.expandByObject(b.group);
+}
 const centre = box.getCenter(new THREE.Vector3());
 const size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.1);
+// The floor: a square under the scene at the floor's height.
+for (const b of bodies) {
+  for (const part of b.body.parts) {
+    if (part.shape !== 'floor') continue;
+    const plane = new THREE.Mesh(new THREE.PlaneGeometry(1.5 * size, 1.5 * size), b.material);
+    plane.position.set(centre.x, centre.y, part.pose[2]);
+    b.group.add(plane);
+  }
+}
 
 const grid = new THREE.GridHelper(1.5 * size, 15, 0x9aa4ae, 0xd0d6dc);
 grid.rotation.x = Math.PI / 2; // GridHelper lies in x-z; the world's floor is x-y.
@@ -110,7 +213,9 @@ const arms = data.arms.map((arm) => {
 // The object: the task's box, or without a size the polygon through the tool points.
 let object = null;
 let outline = null;
-if (data.object_size) {
+if (objectBody) {
+  // The check's object body is drawn, riding on the master's tool as the check places it.
+} else if (data.object_size) {
   const [a, b, c] = data.object_size;
   object = new THREE.Mesh(
     new THREE.BoxGeometry(a, b, c),
@@ -121,7 +226,7 @@ if (data.object_size) {
     new THREE.LineBasicMaterial({ color: 0x5a4020 }),
   ));
   scene.add(object);
-} else {
+} else if (!objectBody) {
   outline = new THREE.LineLoop(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0x5a4020 }));
   scene.add(outline);
 }
@@ -156,17 +261,36 @@ function show(index) {
     const o = index * 7;
     object.position.set(poses[o], poses[o + 1], poses[o + 2]);
     object.quaternion.set(poses[o + 3], poses[o + 4], poses[o + 5], poses[o + 6]);
-  } else {
+  } else if (outline) {
     const corners = arms.map((_, i) => {
       const t = (index * arms.length + i) * 7;
       return new THREE.Vector3(tools[t], tools[t + 1], tools[t + 2]);
     });
     outline.geometry.setFromPoints(corners);
   }
+  bodies.forEach((b, n) => {
+    const attach = b.body.attach;
+    if (attach.kind === 'link') {
+      const p = index * stride + starts[attach.arm] + 3 * (1 + attach.joint);
+      const r = 4 * (index * slots + attach.slot);
+      b.group.position.set(points[p], points[p + 1], points[p + 2]);
+      b.group.quaternion.set(links[r], links[r + 1], links[r + 2], links[r + 3]);
+    } else if (attach.kind === 'tool') {
+      const t = (index * arms.length + attach.arm) * 7;
+      b.group.position.set(tools[t], tools[t + 1], tools[t + 2]);
+      b.group.quaternion.set(tools[t + 3], tools[t + 4], tools[t + 5], tools[t + 6]);
+    }
+    b.red = contactAt[index].has(n);
+    b.material.color.setHex(b.red ? CONTACT : BODY_COLOURS[b.body.role]);
+    b.material.emissive.setHex(b.red ? 0x600000 : 0x000000);
+    b.material.opacity = b.red ? 0.9 : BODY_OPACITY[b.body.role];
+  });
+  const touching = pairsAt[index].map((c) => `${data.bodies[c.a].name} / ${data.bodies[c.b].name}`);
   readout.textContent =
     `t = ${times[index].toFixed(3)} s   eps_p = ${epsP[index].toExponential(3)} mm   ` +
     `eps_o = ${epsO[index].toExponential(3)} deg` +
-    (degraded.has(index) ? '   near a singularity: damped, slowed' : '');
+    (degraded.has(index) ? '   near a singularity: damped, slowed' : '') +
+    (touching.length ? `   in contact: ${touching.join(', ')}` : '');
 }
 
 // Playback: the plan's t_f takes max(t_f, 4 s) of wall time, looping; the slider and the
@@ -219,4 +343,25 @@ renderer.setAnimationLoop((now) => {
 });
 status.textContent = '';
 // For the browser test (crates/cli/tests/browser): the scene is built and drawing.
-window.coopViewer = { ready: true, frames: count };
+// describe(name): a body's meshes, vertices and whether it is drawn red at the frame shown.
+window.coopViewer = {
+  ready: true,
+  frames: count,
+  times: Array.from(times),
+  describe(name) {
+    const b = bodies.find((x) => x.body.name === name);
+    if (!b) return null;
+    let meshes = 0;
+    let vertices = 0;
+    b.group.traverse((o) => {
+      if (o.isMesh) {
+        meshes++;
+        vertices += o.geometry.attributes.position.count;
+      }
+    });
+    return {
+      inScene: b.group.parent === scene, meshes, vertices, red: b.red,
+      colour: b.material.color.getHex(), contactColour: CONTACT,
+    };
+  },
+};
