@@ -7,7 +7,7 @@
 //! `f32` and its triangles as packed little-endian `u32`, base64 as the scene's other arrays).
 //! Bodies that move are placed per frame from the scene's packed poses: a link's joint frame at
 //! its joint origin (`points`) turned by its rotation in `links` (per frame, per link frame,
-//! x, y, z, w as `f32`), a tool's (and the object's) at the arm's `tools` pose; a base's and
+//! x, y, z, w as `i16` of 32767 times each: drawn, never measured), a tool's (and the object's) at the arm's `tools` pose; a base's and
 //! an obstacle's pose is fixed.
 
 use coop::collision::{Attachment, Body, CollisionReport, Role, Shape};
@@ -242,7 +242,8 @@ fn contacts(
     out
 }
 
-/// The rotation of every link frame of `slots` in the world, x, y, z, w, appended to `links`:
+/// The rotation of every link frame of `slots` in the world, x, y, z, w (`i16`), appended to
+/// `links`:
 /// to call right after [`coop::report_data::arm_geometry`] evaluated `workspaces` at the frame.
 pub(crate) fn pack_links(
     task: &Task,
@@ -254,6 +255,6 @@ pub(crate) fn pack_links(
         let world_from_joint =
             task.system.arms()[arm].world_from_base * workspaces[arm].base_from_joint(joint);
         let q = world_from_joint.rotation.coords;
-        links.f32s([q.x, q.y, q.z, q.w]);
+        links.snorm16s([q.x, q.y, q.z, q.w]);
     }
 }

@@ -8,8 +8,10 @@
 //! - `tools`: per frame, per arm, the tool pose as x, y, z, qx, qy, qz, qw, `f32`;
 //! - `object` (absent without an `[object] size`): per frame, the box's pose, the same 7 `f32`;
 //! - `bodies`, `links`, `contacts`: the collision check's bodies with their shapes, the link
-//!   frames' rotations per frame (`f32`), and the pairs in contact with the frames they are in
-//!   contact at ([`crate::bodies`]); empty for a task without a check.
+//!   frames' rotations per frame (quaternions as `i16`, 3e-5 per component: under 0.1 mm at
+//!   1 m from the joint, a tenth of a pixel at most, for drawing only), and the pairs in contact
+//!   with the frames they are in contact at ([`crate::bodies`]); empty for a task without a
+//!   check.
 //!
 //! `f32` keeps 24 bits: a position within 4 m of the world origin to 0.25 um, a quaternion
 //! component to 6e-8, far below what a screen shows, at a quarter of JSON's bytes. `degraded`
@@ -78,6 +80,16 @@ impl Packed {
         for x in xs {
             // Rounding to the nearest f32 is the point (module doc).
             self.0.extend_from_slice(&(x as f32).to_le_bytes());
+        }
+    }
+
+    /// Numbers in [-1, 1] as `i16` of `round(32767 x)`: 3e-5 per number, for what only needs
+    /// to look right (a rotation drawn, not measured).
+    pub(crate) fn snorm16s(&mut self, xs: impl IntoIterator<Item = f64>) {
+        for x in xs {
+            // In range after the clamp, so the cast neither wraps nor saturates.
+            let v = (x.clamp(-1.0, 1.0) * 32767.0).round() as i16;
+            self.0.extend_from_slice(&v.to_le_bytes());
         }
     }
 

@@ -186,7 +186,12 @@ fn link_capsules_sit_on_their_joint_frames_and_end_at_the_next_joint() {
     let task = load_task(&repo().join("crates/coop/tests/collision/bar.toml")).unwrap();
     let data = page_data(&task, 40);
     let frames = data["frames"].as_u64().unwrap() as usize;
-    let links = unpack(&data["links"], false);
+    let links: Vec<f64> = base64::engine::general_purpose::STANDARD
+        .decode(data["links"].as_str().unwrap())
+        .unwrap()
+        .chunks(2)
+        .map(|b| f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0)
+        .collect();
     let tools = unpack(&data["tools"], false);
     let points = unpack(&data["points"], false);
     let per_arm: Vec<usize> = data["arms"]
@@ -237,7 +242,8 @@ fn link_capsules_sit_on_their_joint_frames_and_end_at_the_next_joint() {
                 flange.translation.vector
             };
             let gap = ((world_from_joint * end).coords - next).norm();
-            assert!(gap < 1e-5, "{} at frame {k}: {gap} m", b["name"]);
+            // i16 quaternion components (3e-5 each) over links under 0.7 m.
+            assert!(gap < 1e-4, "{} at frame {k}: {gap} m", b["name"]);
         }
         checked += 1;
     }

@@ -25,7 +25,15 @@ const epsO = unpack(data.eps_o_deg, 8);
 const points = unpack(data.points, 4);
 const tools = unpack(data.tools, 4);
 const poses = data.object ? unpack(data.object, 4) : null;
-const links = data.links ? unpack(data.links, 4) : new Float64Array(0);
+// The link frames' rotations: quaternions as i16 of 32767 times each component (drawn only).
+function unpackSnorm16(base64) {
+  const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+  const view = new DataView(bytes.buffer);
+  const values = new Float64Array(bytes.length / 2);
+  for (let k = 0; k < values.length; k++) values[k] = view.getInt16(2 * k, true) / 32767;
+  return values;
+}
+const links = data.links ? unpackSnorm16(data.links) : new Float64Array(0);
 const slots = data.links ? links.length / (4 * count) : 0;
 function unpackIndices(base64) {
   const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
@@ -75,10 +83,13 @@ const CONTACT = 0xff1a1a;
 const BODY_COLOURS = { link: 0xaab4be, tool: 0x8f9aa6, object: 0xd8b070, obstacle: 0x6f7c88, floor: 0xc3c9cf };
 const BODY_OPACITY = { link: 0.45, tool: 0.6, object: 0.85, obstacle: 0.8, floor: 0.3 };
 const yAxis = new THREE.Vector3(0, 1, 0);
+const edgeMaterial = new THREE.LineBasicMaterial({ color: 0x3a4048 });
+// One shape of a body as a mesh in an object at the shape's pose in the body's frame; the mesh
+// carries the shape's own turn (three's cylinders and capsules run along y). The floor (null
+// here) is drawn once the scene's extent is known.
 function partMesh(part, material) {
   let geometry;
-  const mesh = new THREE.Mesh(undefined, material);
-  const inner = new THREE.Object3D(); // the shape's own turn (cylinder, capsule) inside its pose
+  const turn = new THREE.Object3D();
   switch (part.shape) {
     case 'box':
       geometry = new THREE.BoxGeometry(...part.size);
@@ -88,33 +99,39 @@ function partMesh(part, material) {
       break;
     case 'cylinder':
       geometry = new THREE.CylinderGeometry(part.radius, part.radius, part.length, 24);
-      mesh.rotation.x = Math.PI / 2; // three's cylinder runs along y, the check's along z
+      turn.rotation.x = Math.PI / 2; // y to z
       break;
     case 'capsule': {
       const a = new THREE.Vector3(...part.a);
       const b = new THREE.Vector3(...part.b);
       const length = a.distanceTo(b);
       geometry = new THREE.CapsuleGeometry(part.radius, length, 6, 16);
-      mesh.position.copy(a).add(b).multiplyScalar(0.5);
-      if (length > 1e-12) mesh.quaternion.setFromUnitVectors(yAxis, b.clone().sub(a).divideScalar(length));
+      turn.position.copy(a).add(b).multiplyScalar(0.5);
+      if (length > 1e-12) turn.quaternion.setFromUnitVectors(yAxis, b.clone().sub(a).divideScalar(length));
       break;
     }
     case 'hull': {
-      geometry = new THREE.BufferGeometry();
-      geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(unpack(part.vertices, 4)), 3));
-      geometry.setIndex(new THREE.BufferAttribute(unpackIndices(part.triangles), 1));
-      geometry = geometry.toNonIndexed(); // flat faces
+      const indexed = new THREE.BufferGeometry();
+      indexed.setAttribute('position', new THREE.BufferAttribute(new Float32Array(unpack(part.vertices, 4)), 3));
+      indexed.setIndex(new THREE.BufferAttribute(unpackIndices(part.triangles), 1));
+      geometry = indexed.toNonIndexed(); // a normal per face: flat faces, as a hull has
       geometry.computeVertexNormals();
       break;
     }
     default:
-      return null; // the floor is drawn once the scene's extent is known
+      return null;
   }
-  mesh.geometry = geometry;
-  inner.add(mesh);
-  inner.position.set(part.pose[0], part.pose[1], part.pose[2]);
-  inner.quaternion.set(part.pose[3], part.pose[4], part.pose[5], part.pose[6]);
-  return inner;
+  const mesh = new THREE.Mesh(geometry, material);
+  mesh.position.copy(turn.position);
+  mesh.quaternion.copy(turn.quaternion);
+  if (part.shape === 'box' || part.shape === 'hull') {
+    mesh.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), edgeMaterial));
+  }
+  const placed = new THREE.Object3D();
+  placed.add(mesh);
+  placed.position.set(part.pose[0], part.pose[1], part.pose[2]);
+  placed.quaternion.set(part.pose[3], part.pose[4], part.pose[5], part.pose[6]);
+  return placed;
 }
 const bodies = data.bodies.map((body) => {
   const material = new THREE.MeshStandardMaterial({
@@ -274,7 +291,7 @@ function show(index) {
       const p = index * stride + starts[attach.arm] + 3 * (1 + attach.joint);
       const r = 4 * (index * slots + attach.slot);
       b.group.position.set(points[p], points[p + 1], points[p + 2]);
-      b.group.quaternion.set(links[r], links[r + 1], links[r + 2], links[r + 3]);
+      b.group.quaternion.set(links[r], links[r + 1], links[r + 2], links[r + 3]).normalize();
     } else if (attach.kind === 'tool') {
       const t = (index * arms.length + attach.arm) * 7;
       b.group.position.set(tools[t], tools[t + 1], tools[t + 2]);
