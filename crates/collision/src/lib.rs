@@ -30,4 +30,4 @@ pub use error::CollisionError;
 pub use mesh::{MAX_MESH_BYTES, MeshPaths, mesh_vertices};
 pub use report::{CollisionReport, Contact};
 pub use scene::{Scene, SceneArm};
-pub use shape::{BoundingSphere, Shape};
+pub use shape::{BoundingSphere, Shape, TriangleMesh};

@@ -46,6 +46,9 @@ pub enum Shape {
     HalfSpace,
 }
 
+/// A triangle mesh: vertices, and faces as three indices into them.
+pub type TriangleMesh = (Vec<Vector3<f64>>, Vec<[u32; 3]>);
+
 /// A sphere holding every point of a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoundingSphere {
@@ -124,7 +127,7 @@ impl Shape {
     /// points): the hull's vertices and its triangles (indices into them, counter-clockwise
     /// seen from outside), for drawing; `None` for another shape or a hull that is degenerate
     /// (which [`Shape::parry`] refuses).
-    pub fn hull_triangles(&self) -> Option<(Vec<Vector3<f64>>, Vec<[u32; 3]>)> {
+    pub fn hull_triangles(&self) -> Option<TriangleMesh> {
         let Shape::ConvexHull { points } = self else {
             return None;
         };
