@@ -91,10 +91,7 @@ fn check_mode(
     // the grasp is out of reach) is reported with the limit crossed first: the table shows
     // the plan up to the failure.
     let (failure, collisions) = match (result, check.first_violation()) {
-        (Ok(run), _) => (
-            None,
-            crate::collision_json::CollisionJson::of(run.collisions.as_ref()),
-        ),
+        (Ok(run), _) => (None, coop::json::CollisionJson::of(run.collisions.as_ref())),
         (Err(e), Some(_)) => (Some(coop::error_chain(&e)), Default::default()),
         (Err(e), None) => bail!(
             "task {} ({}), {mode}, N = {n}: {}",

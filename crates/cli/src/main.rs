@@ -10,7 +10,6 @@ use coop::kinematics::{ArmModel, ChainSelection, RobotFileErrorKind, load_robot}
 
 mod argv;
 mod check_cmd;
-mod collision_json;
 mod ik_cmd;
 mod interrupt;
 mod layout_cmd;
@@ -20,7 +19,6 @@ mod plan_cmd;
 mod plan_files;
 mod plan_table;
 mod report_cmd;
-mod run_json;
 mod stdout;
 mod task_arg;
 mod threads;

@@ -11,7 +11,8 @@ use anyhow::{Context, bail};
 use clap::Args;
 use coop::batch;
 use coop::csv::CsvWriter;
-use coop::planner::{Mode, Run, RunSummary, StepView, StepVisitor, TimeScaling};
+use coop::json::{RunJson, RunsJson};
+use coop::planner::{Mode, Run, StepView, StepVisitor, TimeScaling};
 use coop::task::Task;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -19,7 +20,6 @@ use crate::interrupt;
 use crate::out_dir::{self, stop_if_interrupted};
 use crate::plan_files::write_task_json;
 use crate::plan_table::{run_error, runs_table, title};
-use crate::run_json::{DegradedJson, RunJson, RunsJson};
 use crate::stdout::print;
 
 /// Arguments of `coop plan`.
@@ -456,43 +456,5 @@ fn run_one(
     };
     let elapsed = start.elapsed().as_secs_f64();
     let run = result.map_err(|e| run_error(task, mode, n, &e))?;
-    let check = &run.limits;
-    let peak_speed_ratio = run.peak_speed_ratio();
-    let collision = crate::collision_json::CollisionJson::of(run.collisions.as_ref());
-    let summary: RunSummary = run.summary;
-    let m = &summary.metrics;
-    Ok(RunJson {
-        steps: n,
-        mode: mode.to_string(),
-        eps_p_max_m: m.eps_p.max,
-        eps_p_final_m: m.eps_p.last,
-        eps_o_max_rad: m.eps_o.max,
-        master_position_error_max_m: m.master_position_error.max,
-        master_orientation_error_max_rad: m.master_orientation_error.max,
-        sigma_min: summary.sigma_min,
-        duration_s: summary.duration,
-        steps_taken: summary.steps_taken,
-        eps_p_max_regular_m: summary.eps_p_max_regular,
-        eps_p_max_degraded_m: summary.degraded.iter().map(|d| d.eps_p).reduce(f64::max),
-        degraded_steps: summary
-            .degraded
-            .iter()
-            .map(|d| DegradedJson {
-                step: d.step,
-                t: d.t,
-                arm: task.arms[d.arm].name.clone(),
-                sigma_min: d.sigma_min,
-                lambda: d.lambda,
-                scale: d.scale,
-                eps_p_m: d.eps_p,
-                newton_residual: d.residual,
-            })
-            .collect(),
-        profile: config.time_scaling.to_string(),
-        within_limits: check.first_violation().is_none(),
-        first_violation: check.first_violation().map(|v| task.describe_violation(v)),
-        peak_speed_ratio,
-        collision,
-        elapsed_s: elapsed,
-    })
+    Ok(RunJson::new(task, n, mode, &config, &run, elapsed))
 }

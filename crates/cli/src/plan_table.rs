@@ -2,10 +2,9 @@
 //! context and hints.
 
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use coop::json::RunJson;
 use coop::planner::{Mode, PlanError};
 use coop::task::Task;
-
-use crate::run_json::RunJson;
 
 /// The line above the table: the task, its arms and master, the motion's frame and t_f: the
 /// task's, or with `fastest` (the runs of `--fastest`) the one they chose.
@@ -44,15 +43,10 @@ fn duration(task_duration: f64, fastest: Option<&[RunJson]>) -> String {
     }
 }
 
-/// A plan error with the task, mode and N in front, and a hint where one helps.
+/// A plan error with the task, mode and N in front, and a hint where one helps
+/// ([`Task::plan_error_message`]).
 pub fn run_error(task: &Task, mode: Mode, n: usize, error: &PlanError) -> anyhow::Error {
-    let hint = hint(task, error);
-    anyhow::anyhow!(
-        "task {} ({}), {mode}, N = {n}: {}{hint}",
-        task.name,
-        task.source.display(),
-        coop::error_chain(error)
-    )
+    anyhow::anyhow!(task.plan_error_message(mode, n, error))
 }
 
 /// A figure for a person: 4 significant digits, or 3 in scientific notation when small or large.
@@ -171,26 +165,4 @@ fn clearance_cell(run: &RunJson) -> String {
         Some([]) | None => value,
         Some(pairs) => format!("{value} ({} colliding)", pairs.len()),
     }
-}
-
-/// Extra words for errors whose cause is often a unit mistake.
-fn hint(task: &Task, error: &PlanError) -> String {
-    let PlanError::Unreachable { arm, .. } = error else {
-        return String::new();
-    };
-    let Some(i) = task.arms.iter().position(|a| &a.name == arm) else {
-        return String::new();
-    };
-    let target = task
-        .system
-        .desired_base_from_tool(i, &task.motion.world_from_master_grasp(0.0));
-    let distance = target.translation.vector.norm();
-    let unit = if distance > 50.0 {
-        ": were they given in millimetres?"
-    } else {
-        ""
-    };
-    format!(
-        " (its tool target is {distance:.3} m from its base origin; lengths in task files are metres{unit})"
-    )
 }
