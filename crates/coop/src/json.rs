@@ -174,9 +174,22 @@ pub struct CollisionJson {
     /// depth of penetration).
     pub min_clearance_m: Option<f64>,
     /// The two bodies of `min_clearance_m`.
+    #[serde(serialize_with = "pair_as_sequence")]
     pub closest_pair: Option<[String; 2]>,
     /// Every pair closer than the margin somewhere, by `t_first`.
     pub collisions: Option<Vec<ContactJson>>,
+}
+
+/// A pair as a sequence, not a tuple: the same JSON array, and a list (as JSON reads back) for
+/// serializers that tell the two apart (the Python package's).
+fn pair_as_sequence<S: serde::Serializer>(
+    pair: &Option<[String; 2]>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    match pair {
+        Some(pair) => serializer.collect_seq(pair),
+        None => serializer.serialize_none(),
+    }
 }
 
 impl CollisionJson {

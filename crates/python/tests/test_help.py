@@ -1,0 +1,42 @@
+"""help() reads: parameters with their units, and signatures with their defaults."""
+
+import inspect
+import pydoc
+
+import coop
+
+
+def text(obj) -> str:
+    return pydoc.render_doc(obj, renderer=pydoc.plaintext)
+
+
+def test_help_of_task_plan_shows_parameters_and_units():
+    doc = text(coop.Task.plan)
+    for words in ("steps", "mode", "Parameters", "default 400", '"newton"', "(s)", "(m)", "rad",
+                  "PlanError", "GIL"):
+        assert words in doc, words
+    signature = inspect.signature(coop.Task.plan)
+    assert signature.parameters["steps"].default == 400
+    assert signature.parameters["mode"].default == "newton"
+
+
+def test_every_public_callable_has_a_docstring():
+    for name in coop.__all__:
+        obj = getattr(coop, name)
+        if callable(obj):
+            assert obj.__doc__ and len(obj.__doc__) > 20, name
+    for cls in (coop.Task, coop.Robot, coop.Plan):
+        for member, value in vars(cls).items():
+            if not member.startswith("_"):
+                assert value.__doc__, f"{cls.__name__}.{member}"
+    assert "base_link" in text(coop.Robot.load)
+    assert "(m)" in text(coop.Plan.eps_p)
+    assert "threads" in str(inspect.signature(coop.plan_many))
+
+
+def test_the_stubs_ship_with_the_package():
+    from importlib import resources
+
+    files = resources.files("coop")
+    assert (files / "py.typed").is_file()
+    assert "def plan(self, steps: int = 400" in (files / "_coop.pyi").read_text()
