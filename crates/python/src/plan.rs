@@ -44,9 +44,14 @@ pub fn parse_mode(mode: &str) -> PyResult<Mode> {
 /// Plans `task` at N = `steps` in `mode` under its own settings, as one run of `coop plan`,
 /// keeping every instant; the error is the command's message.
 pub fn collect(task: &Task, steps: usize, mode: Mode) -> Result<Collected, String> {
-    let arms = task.arms.len();
     let mut t = Vec::with_capacity(steps + 1);
-    let mut q: Vec<Vec<f64>> = (0..arms).map(|_| Vec::new()).collect();
+    // Every arm's rows for N + 1 instants, allocated once (a slowed plan grows them).
+    let mut q: Vec<Vec<f64>> = task
+        .system
+        .arms()
+        .iter()
+        .map(|arm| Vec::with_capacity((steps + 1) * arm.model.dof()))
+        .collect();
     let mut eps_p = Vec::with_capacity(steps + 1);
     let mut eps_o = Vec::with_capacity(steps + 1);
     let mut record = |view: &StepView<'_>| {
