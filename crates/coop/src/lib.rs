@@ -10,6 +10,7 @@ pub use coop_collision as collision;
 pub use coop_grasp as grasp;
 pub use coop_metrics as metrics;
 pub use coop_planner as planner;
+pub use coop_timing as timing;
 
 pub mod batch;
 pub mod csv;
@@ -20,6 +21,8 @@ pub mod report_data;
 pub mod run;
 mod shortest;
 pub mod task;
+pub mod timed;
+pub mod timed_export;
 
 pub use run::TaskRun;
 pub use task::{Task, TaskError};

@@ -41,6 +41,17 @@ impl TaskRun {
             .filter_map(|j| j.speed_ratio())
             .reduce(f64::max)
     }
+
+    /// The largest peak acceleration over its limit, over the joints with a known acceleration
+    /// limit.
+    pub fn peak_acceleration_ratio(&self) -> Option<f64> {
+        self.limits
+            .joints()
+            .iter()
+            .flatten()
+            .filter_map(|j| j.acceleration_ratio())
+            .reduce(f64::max)
+    }
 }
 
 impl Task {

@@ -183,20 +183,31 @@ fn speeds_scale_as_one_over_t_f_and_the_fastest_t_f_meets_the_limit() {
                 .filter_map(|j| j.speed_ratio())
                 .fold(0.0, f64::max)
         };
+        // The binding joint: at its speed limit, or at its acceleration limit (the RX-90L file
+        // has both; accelerations scale as 1 / t_f^2).
+        let binding = |c: &LimitCheck| {
+            c.joints()
+                .iter()
+                .flatten()
+                .flat_map(|j| [j.speed_ratio(), j.acceleration_ratio().map(f64::sqrt)])
+                .flatten()
+                .fold(0.0, f64::max)
+        };
         assert!(
             (peak(&slow) * 3.0 / fastest - peak(&fast)).abs() < 1e-9,
             "{profile}"
         );
         assert!(
-            peak(&fast) <= 1.0 && peak(&fast) > 0.999,
+            binding(&fast) <= 1.0 && binding(&fast) > 0.999,
             "{profile}: {}",
-            peak(&fast)
+            binding(&fast)
         );
         assert!(fast.first_violation().is_none(), "{profile}");
-        // 1 % faster crosses a speed limit, and the check says which joint and when.
+        // 1 % faster crosses a speed or acceleration limit, and the check says which joint and
+        // when.
         let too_fast = checked(fastest * 0.99);
         let v = too_fast.first_violation().unwrap();
-        assert_eq!(v.kind, coop_planner::LimitKind::Velocity, "{profile}");
+        assert_ne!(v.kind, coop_planner::LimitKind::Position, "{profile}");
         assert!(v.value.abs() > v.limit && v.t > 0.0 && v.t <= fastest);
     }
 }

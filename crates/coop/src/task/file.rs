@@ -66,6 +66,7 @@ pub(super) struct TaskSection {
     pub(super) mode: OneOrMany<String>,
     pub(super) master: String,
     pub(super) profile: Option<String>,
+    pub(super) timing: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -139,6 +140,9 @@ pub(super) struct MotionSection {
     pub(super) angle: Option<f64>,
     pub(super) angle_deg: Option<f64>,
     pub(super) frame: Option<String>,
+    pub(super) max_speed: Option<f64>,
+    pub(super) max_angular_speed: Option<f64>,
+    pub(super) max_acceleration: Option<f64>,
 }
 
 /// A value or a list of values (`steps = 400` or `steps = [40, 400]`).

@@ -47,6 +47,7 @@ mod resolved;
 mod settings;
 #[cfg(test)]
 mod tests;
+mod timing;
 
 pub use check::{MAX_ARMS, MAX_TASK_FILE_BYTES, steps_message};
 pub use collision::CollisionSetup;
@@ -54,3 +55,4 @@ pub use error::{TaskError, TaskErrorKind};
 pub use load::{load_task, load_task_from_reader};
 pub use paper::{PAPER_TASK_PATH, PAPER_TASK_TOML};
 pub use resolved::{AppliedTo, GraspForm, RobotFiles, Task, TaskArm, TaskObject};
+pub use timing::TimingSettings;

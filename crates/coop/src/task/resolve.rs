@@ -40,6 +40,7 @@ pub(super) fn resolve(
         mode,
         master,
         profile,
+        timing,
     } = task;
     let runs = runs(&name, duration, steps, mode)?;
     let mut settings = planner_settings(&planner, runs.duration)?;
@@ -48,6 +49,12 @@ pub(super) fn resolve(
             .parse()
             .map_err(|e: String| field_error("task.profile", None, e))?;
     }
+    let timing = super::timing::timing_settings(
+        timing.as_deref(),
+        motion.max_speed,
+        motion.max_angular_speed,
+        motion.max_acceleration,
+    )?;
     let resolved = resolve_arms(&arms, base_dir, robot_files)?;
     let master = master_index(&master, &resolved.task_arms)?;
     let object = object_section.as_ref().map(resolve_object).transpose()?;
@@ -94,6 +101,7 @@ pub(super) fn resolve(
         arms: resolved.task_arms,
         object,
         collision,
+        timing,
     };
     // The scene's own checks (sizes, hulls, allowed pairs) once, when the task loads.
     if let Some(Err(e)) = task.scene() {

@@ -115,6 +115,8 @@ pub struct Task {
     pub object: Option<TaskObject>,
     /// The collision check's bodies and rules, or `None` when the task has no check.
     pub collision: Option<super::collision::CollisionSetup>,
+    /// How the plans are timed: `[task] timing` and the object's `[motion]` limits.
+    pub timing: super::timing::TimingSettings,
 }
 
 impl Task {

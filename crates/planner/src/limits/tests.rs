@@ -16,6 +16,10 @@ fn system() -> CooperativeSystem {
     let mut text = String::new();
     let mut joint = 0;
     for line in robots::RX90L_TOML.lines() {
+        // The file's own accelerations give way to the test's.
+        if line.starts_with("acceleration_deg") {
+            continue;
+        }
         if line.starts_with("velocity_deg") {
             joint += 1;
             if joint == 6 {

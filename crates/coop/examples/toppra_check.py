@@ -1,0 +1,74 @@
+"""Cross-check of coop's TOPP-RA against the `toppra` package (PyPI), on the same stacked joint
+path and limits.
+
+    cargo run -p coop --example timing_grid -- grid.txt      # the paper task's grid, from coop
+    python3 -m venv venv && venv/bin/pip install toppra numpy
+    venv/bin/python crates/coop/examples/toppra_check.py grid.txt
+
+grid.txt (written by examples/timing_grid.rs): a line `velocity v_1 .. v_n`, a line
+`acceleration a_1 .. a_n`, a line `coop_duration T`, then one line per grid point
+`s q_1..q_n dq_1..dq_n ddq_1..ddq_n` (q' and q'' solved exactly by coop). The path given to
+toppra is tabulated at the grid points, which are toppra's grid too: both programs see the same
+q'(s_i) and q''(s_i), and each stage meets the constraints of both its ends (toppra's
+"interpolation" discretization, coop's only one).
+"""
+import sys
+
+import numpy as np
+import toppra as ta
+import toppra.algorithm as algo
+import toppra.constraint as constraint
+from importlib.metadata import version
+
+
+class TabulatedPath(ta.interpolator.AbstractGeometricPath):
+    """q, q', q'' of coop at the grid points (toppra asks for them there only)."""
+
+    def __init__(self, s, q, dq, ddq):
+        self.s, self.q, self.dq, self.ddq = s, q, dq, ddq
+
+    def _index(self, ss):
+        ss = np.atleast_1d(ss)
+        index = np.searchsorted(self.s, ss - 1e-12)
+        assert np.allclose(self.s[index], ss, atol=1e-9), "toppra asked off the grid"
+        return index
+
+    def __call__(self, path_positions, order=0):
+        table = (self.q, self.dq, self.ddq)[order]
+        return table[self._index(path_positions)]
+
+    @property
+    def dof(self):
+        return self.q.shape[1]
+
+    @property
+    def path_interval(self):
+        return np.array([self.s[0], self.s[-1]])
+
+    @property
+    def waypoints(self):
+        return self.s, self.q
+
+
+def main(path):
+    with open(path) as f:
+        velocity = np.array(f.readline().split()[1:], dtype=float)
+        acceleration = np.array(f.readline().split()[1:], dtype=float)
+        coop_duration = float(f.readline().split()[1])
+        rows = np.loadtxt(f)
+    n = velocity.size
+    s, q, dq, ddq = rows[:, 0], rows[:, 1:1 + n], rows[:, 1 + n:1 + 2 * n], rows[:, 1 + 2 * n:]
+    tab = TabulatedPath(s, q, dq, ddq)
+    interpolation = constraint.DiscretizationType.Interpolation
+    vel = constraint.JointVelocityConstraint(np.column_stack([-velocity, velocity]))
+    acc = constraint.JointAccelerationConstraint(
+        np.column_stack([-acceleration, acceleration]), discretization_scheme=interpolation)
+    instance = algo.TOPPRA([vel, acc], tab, gridpoints=s, solver_wrapper="seidel")
+    sdd, sd, _ = instance.compute_parameterization(0, 0)
+    duration = np.sum(2 * np.diff(s) / (sd[:-1] + sd[1:]))
+    print(f"toppra {version('toppra')}: duration {duration:.12f} s; coop {coop_duration:.12f} s; "
+          f"ratio {coop_duration / duration:.9f}; grid {s.size - 1} segments, {n} joints")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
