@@ -24,6 +24,8 @@ mod run_json;
 mod stdout;
 mod task_arg;
 mod threads;
+mod timing_cmd;
+mod timing_json;
 
 /// Cooperative multi-arm motion planning (coop).
 ///

@@ -86,6 +86,9 @@ pub struct PlanArgs {
     /// (unpinned, two workers can share one CPU for milliseconds while another idles).
     #[arg(long)]
     no_pin: bool,
+    /// --timing, --rate, --interpolation, --export (docs/timing.md).
+    #[command(flatten)]
+    timing: crate::timing_cmd::TimingArgs,
 }
 
 /// Runs `coop plan`.
@@ -96,16 +99,21 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         interrupt::install()?;
     }
     let (task, steps) = planned_task(args)?;
+    args.timing.check(&task, args.out.as_deref())?;
     let modes = args.mode.clone().unwrap_or_else(|| task.modes.clone());
     let list = run_list(&task, &steps, &modes, args.target_eps_p)?;
     if let Some(dir) = &args.out {
         out_dir::prepare(dir, args.force)?;
     }
-    let runs = run_and_write(args, &task, &list, &steps, &modes)?;
+    let timing = args.timing.run(&task)?;
+    if let (Some(dir), Some(timing)) = (&args.out, &timing) {
+        args.timing.write(dir, &task, timing)?;
+    }
+    let runs = run_and_write(args, &task, &list, &steps, &modes, timing.as_ref())?;
     if let Some(dir) = &args.report {
         write_report(dir, args, &task, &list, &modes)?;
     }
-    print_runs(args.json, args.fastest, &task, runs)
+    print_runs(args.json, args.fastest, &task, runs, timing.as_ref())
 }
 
 /// Refuses the options that only make sense with another one.
@@ -211,6 +219,7 @@ fn run_and_write(
     list: &[(usize, Mode)],
     steps: &[usize],
     modes: &[Mode],
+    timing: Option<&coop::timed::TaskTiming>,
 ) -> anyhow::Result<Vec<RunJson>> {
     let out = args.out.as_deref();
     let _deferred = out.map(|_| interrupt::defer());
@@ -228,7 +237,7 @@ fn run_and_write(
             used.sort_unstable();
             used.dedup();
         }
-        write_task_json(dir, task, &used, modes)?;
+        write_task_json(dir, task, &used, modes, timing)?;
         stop_if_interrupted(out)?;
     }
     Ok(runs)
@@ -265,16 +274,26 @@ fn write_report(
 }
 
 /// Prints the runs as JSON or as the title and table.
-fn print_runs(json: bool, fastest: bool, task: &Task, runs: Vec<RunJson>) -> anyhow::Result<()> {
+fn print_runs(
+    json: bool,
+    fastest: bool,
+    task: &Task,
+    runs: Vec<RunJson>,
+    optimal: Option<&coop::timed::TaskTiming>,
+) -> anyhow::Result<()> {
     if json {
+        let timing = optimal.map(crate::timing_json::TimingJson::of);
         print(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&RunsJson { runs })?
+            serde_json::to_string_pretty(&RunsJson { runs, timing })?
         ))
     } else {
         let timing = fastest.then_some(runs.as_slice());
+        let optimal = optimal
+            .map(crate::timing_cmd::summary_lines)
+            .unwrap_or_default();
         print(&format!(
-            "{}\n{}",
+            "{}\n{}{optimal}",
             title(task, timing),
             runs_table(task, &runs)
         ))
@@ -458,6 +477,7 @@ fn run_one(
     let run = result.map_err(|e| run_error(task, mode, n, &e))?;
     let check = &run.limits;
     let peak_speed_ratio = run.peak_speed_ratio();
+    let peak_acceleration_ratio = run.peak_acceleration_ratio();
     let collision = crate::collision_json::CollisionJson::of(run.collisions.as_ref());
     let summary: RunSummary = run.summary;
     let m = &summary.metrics;
@@ -492,6 +512,7 @@ fn run_one(
         within_limits: check.first_violation().is_none(),
         first_violation: check.first_violation().map(|v| task.describe_violation(v)),
         peak_speed_ratio,
+        peak_acceleration_ratio,
         collision,
         elapsed_s: elapsed,
     })

@@ -19,7 +19,10 @@ pub const TASK_JSON: &str = "task.json";
 /// `name` is one that `coop plan --out` writes: task.json, or a trajectory or errors file of a
 /// mode and an N, spelt exactly as coop spells it (a user's `trajectory-notes.csv` is not).
 pub fn is_result_file(name: &str) -> bool {
-    if name == TASK_JSON {
+    if name == TASK_JSON
+        || name == crate::timing_json::TIMING_JSON
+        || coop::timed_export::is_timed_file(name)
+    {
         return true;
     }
     let Some((kind, run)) = name.split_once('-') else {
@@ -60,6 +63,9 @@ struct TaskJson {
     t_f: f64,
     steps: Vec<usize>,
     modes: Vec<String>,
+    /// The limits of `--timing optimal`, left out otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing_limits: Option<crate::timing_json::TimingLimitsJson>,
 }
 
 #[derive(Serialize)]
@@ -88,6 +94,7 @@ pub fn write_task_json(
     task: &Task,
     steps: &[usize],
     modes: &[Mode],
+    timing: Option<&coop::timed::TaskTiming>,
 ) -> anyhow::Result<()> {
     let system = &task.system;
     let arms = task
@@ -132,6 +139,7 @@ pub fn write_task_json(
         t_f: task.config.duration,
         steps: steps.to_vec(),
         modes: modes.iter().map(|m| m.to_string()).collect(),
+        timing_limits: timing.map(|t| crate::timing_json::TimingLimitsJson::of(task, t)),
     };
     let mut file = AtomicFile::create(dir, TASK_JSON)?;
     serde_json::to_writer_pretty(file.writer(), &json)?;

@@ -44,6 +44,8 @@ pub struct RunJson {
     pub(crate) first_violation: Option<String>,
     /// The largest peak joint speed over its limit (joints with a known limit), or null.
     pub(crate) peak_speed_ratio: Option<f64>,
+    /// The largest peak joint acceleration over its limit (joints with a known limit), or null.
+    pub(crate) peak_acceleration_ratio: Option<f64>,
     /// The collision check: `min_clearance_m`, `closest_pair`, `collisions` (null without one).
     #[serde(flatten)]
     pub(crate) collision: crate::collision_json::CollisionJson,
@@ -53,4 +55,7 @@ pub struct RunJson {
 #[derive(Serialize)]
 pub struct RunsJson {
     pub(crate) runs: Vec<RunJson>,
+    /// The optimal timing (`--timing optimal`), left out otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) timing: Option<crate::timing_json::TimingJson>,
 }

@@ -37,6 +37,7 @@ fn runs(task: &str, extra: &[&str]) -> Vec<Run> {
         "within_limits",
         "first_violation",
         "peak_speed_ratio",
+        "peak_acceleration_ratio",
         "steps_taken",
         "degraded_steps",
         "eps_p_max_regular_m",
@@ -735,7 +736,7 @@ fn check_passes_the_paper_example_and_names_the_joint_and_instant_of_a_crossing(
 }
 
 #[test]
-fn fastest_puts_the_binding_joint_at_its_speed_limit_for_every_profile() {
+fn fastest_puts_the_binding_joint_at_its_limit_for_every_profile() {
     for profile in ["linear", "cubic", "quintic", "trapezoidal"] {
         let value = json(&coop(&[
             "plan",
@@ -750,8 +751,13 @@ fn fastest_puts_the_binding_joint_at_its_speed_limit_for_every_profile() {
             "--json",
         ]));
         let run = &value["runs"][0];
-        let ratio = run["peak_speed_ratio"].as_f64().unwrap();
-        assert!(ratio <= 1.0 && ratio > 0.999, "{profile}: {run}");
+        // Speeds scale as 1 / t_f and accelerations as 1 / t_f^2: the binding joint is at its
+        // speed or its acceleration limit (robots/rx90l.toml has both).
+        let speed = run["peak_speed_ratio"].as_f64().unwrap();
+        let acceleration = run["peak_acceleration_ratio"].as_f64().unwrap();
+        let binding = speed.max(acceleration.sqrt());
+        assert!(speed <= 1.0 && acceleration <= 1.0, "{profile}: {run}");
+        assert!(binding > 0.999, "{profile}: {run}");
         assert_eq!(run["within_limits"], true, "{profile}");
         assert_eq!(run["profile"], profile);
         assert!(run["duration_s"].as_f64().unwrap() < 3.0, "{run}");

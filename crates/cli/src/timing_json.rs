@@ -1,0 +1,124 @@
+//! The JSON of a timed plan: the `timing` object of `coop plan --timing optimal --json` (and its
+//! `timing.json` file with `--export json`), and the `timing_limits` of `task.json`: per arm
+//! and joint, the limits the timing used, in SI units (formats in docs/timing.md).
+
+use coop::task::Task;
+use coop::timed::TaskTiming;
+use serde::Serialize;
+
+/// The file of `--export json`.
+pub const TIMING_JSON: &str = "timing.json";
+
+/// The summary of the optimal law and its samples.
+#[derive(Serialize, Clone, Debug)]
+pub struct TimingJson {
+    /// The duration of the law the samples follow (s).
+    pub(crate) duration_s: f64,
+    /// The duration of TOPP-RA's law on its grid, before the slowing that puts every sample
+    /// within its limits and makes the duration a whole number of periods (s).
+    pub(crate) optimal_duration_s: f64,
+    pub(crate) slowed_by: f64,
+    pub(crate) rate_hz: f64,
+    pub(crate) samples: usize,
+    pub(crate) grid: usize,
+    pub(crate) interpolation: &'static str,
+    pub(crate) eps_p_samples_m: f64,
+    pub(crate) eps_o_samples_rad: f64,
+    pub(crate) eps_p_between_m: f64,
+    pub(crate) eps_o_between_rad: f64,
+    /// The largest joint (or object) speed over its limit at the samples.
+    pub(crate) peak_speed_ratio: f64,
+    /// The largest joint (or object) acceleration over its limit at the samples.
+    pub(crate) peak_acceleration_ratio: f64,
+    /// Torque limits are not part of the timing yet.
+    pub(crate) torque_limits: bool,
+}
+
+impl TimingJson {
+    /// The summary of `timing`.
+    pub fn of(timing: &TaskTiming) -> Self {
+        let t = &timing.timed;
+        let r = &timing.rigidity;
+        Self {
+            duration_s: timing.duration(),
+            optimal_duration_s: t.optimal.duration(),
+            slowed_by: t.slowed_by,
+            rate_hz: t.rate,
+            samples: t.samples.len(),
+            grid: timing.request.grid,
+            interpolation: timing.request.interpolation.as_str(),
+            eps_p_samples_m: r.eps_p_samples_m,
+            eps_o_samples_rad: r.eps_o_samples_rad,
+            eps_p_between_m: r.eps_p_between_m,
+            eps_o_between_rad: r.eps_o_between_rad,
+            peak_speed_ratio: t.peak_ratios.0,
+            peak_acceleration_ratio: t.peak_ratios.1,
+            torque_limits: false,
+        }
+    }
+}
+
+/// One joint's limits as the timing used them.
+#[derive(Serialize)]
+struct JointLimitsJson {
+    name: String,
+    lower: f64,
+    upper: f64,
+    velocity: f64,
+    acceleration: f64,
+    torque: Option<f64>,
+}
+
+/// One arm's joints' limits.
+#[derive(Serialize)]
+struct ArmLimitsJson {
+    arm: String,
+    joints: Vec<JointLimitsJson>,
+}
+
+/// `task.json`'s `timing_limits`.
+#[derive(Serialize)]
+pub struct TimingLimitsJson {
+    units: &'static str,
+    arms: Vec<ArmLimitsJson>,
+    object_max_speed: Option<f64>,
+    object_max_angular_speed: Option<f64>,
+    object_max_acceleration: Option<f64>,
+}
+
+impl TimingLimitsJson {
+    /// The limits `timing` used on `task`'s arms.
+    pub fn of(task: &Task, timing: &TaskTiming) -> Self {
+        let mut stacked = timing.limits.joints.iter();
+        let arms = task
+            .system
+            .arms()
+            .iter()
+            .map(|arm| ArmLimitsJson {
+                arm: arm.name.clone(),
+                joints: arm
+                    .model
+                    .joints()
+                    .iter()
+                    .zip(stacked.by_ref())
+                    .map(|(joint, used)| JointLimitsJson {
+                        name: joint.name.clone(),
+                        lower: joint.limits.lower,
+                        upper: joint.limits.upper,
+                        velocity: used.velocity,
+                        acceleration: used.acceleration,
+                        torque: None,
+                    })
+                    .collect(),
+            })
+            .collect();
+        let object = &timing.limits.object;
+        Self {
+            units: "rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints); object limits on the motion's frame F: m/s, rad/s, m/s^2; torque: not used yet (null)",
+            arms,
+            object_max_speed: object.max_speed,
+            object_max_angular_speed: object.max_angular_speed,
+            object_max_acceleration: object.max_acceleration,
+        }
+    }
+}
