@@ -22,6 +22,7 @@ mod report_cmd;
 mod stdout;
 mod task_arg;
 mod threads;
+mod timing_cmd;
 
 /// Cooperative multi-arm motion planning (coop).
 ///

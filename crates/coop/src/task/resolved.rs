@@ -119,6 +119,8 @@ pub struct Task {
     /// off): redundant arms' links pushed away from their nearest obstacle or the floor in the
     /// null space of their Jacobian ([`Task::plan_with`], docs/collisions.md).
     pub clearance_gain: f64,
+    /// How the plans are timed: `[task] timing` and the object's `[motion]` limits.
+    pub timing: super::timing::TimingSettings,
 }
 
 impl Task {

@@ -14,6 +14,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod timing;
+
 use coop_collision::CollisionReport;
 use coop_planner::{Mode, PlannerConfig};
 use serde::Serialize;
@@ -80,6 +82,8 @@ pub struct RunJson {
     pub first_violation: Option<String>,
     /// The largest peak joint speed over its limit (joints with a known limit), or null.
     pub peak_speed_ratio: Option<f64>,
+    /// The largest peak joint acceleration over its limit (joints with a known limit), or null.
+    pub peak_acceleration_ratio: Option<f64>,
     /// The collision check: `min_clearance_m`, `closest_pair`, `collisions` (null without one).
     #[serde(flatten)]
     pub collision: CollisionJson,
@@ -92,6 +96,9 @@ pub struct RunJson {
 pub struct RunsJson {
     /// One object per run, in the order they were asked for.
     pub runs: Vec<RunJson>,
+    /// The optimal timing (`--timing optimal`), left out otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<timing::TimingJson>,
 }
 
 impl RunJson {
@@ -139,6 +146,7 @@ impl RunJson {
             within_limits: check.first_violation().is_none(),
             first_violation: check.first_violation().map(|v| task.describe_violation(v)),
             peak_speed_ratio: run.peak_speed_ratio(),
+            peak_acceleration_ratio: run.peak_acceleration_ratio(),
             collision: CollisionJson::of(run.collisions.as_ref()),
             elapsed_s,
         }
