@@ -1,6 +1,7 @@
 //! Criterion bench of the collision check's cost along a plan: the paper's Sec. 4 task (three
-//! RX-90L carry the plate) with capsule links, the plate and a floor, planned in newton mode with
-//! the check (`on`) and without it (`off`, `[collision] check = false`), at N = 1000 and 10^5.
+//! RX-90L carry the plate; the robot file's link capsules and the plate are checked), planned in
+//! newton mode with the check (`on`) and without it (`off`, `[collision] check = false`), at
+//! N = 1000 and 10^5.
 //! Both sides are whole `Task::plan` calls (the joint-limit check included), so `on / off` is
 //! what the check adds to a user's plan (issue 21: at most 2x at N = 1000, 1.3x at N = 10^5).
 //!
@@ -20,21 +21,19 @@ use criterion::{BenchmarkId, Criterion, SamplingMode, criterion_group, criterion
 
 const STEPS: [usize; 2] = [1000, 100_000];
 
-/// The paper task with `robot` for every arm and a `[collision]` section.
-fn paper_with(robot: &Path, collision: &str) -> Task {
+/// The paper task, with `extra` appended.
+fn paper_with(extra: &str) -> Task {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let text = std::fs::read_to_string(root.join("tasks/paper-rx90l.toml"))
         .expect("tasks/paper-rx90l.toml reads");
-    let text = text.replace("../robots/rx90l.toml", &robot.display().to_string());
-    let text = format!("{text}\n[collision]\n{collision}\n");
-    Task::from_toml_str(&text, &root.join("tasks")).expect("the paper task resolves")
+    Task::from_toml_str(&format!("{text}\n{extra}\n"), &root.join("tasks"))
+        .expect("the paper task resolves")
 }
 
 fn check(c: &mut Criterion) {
-    let robot = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../crates/coop/tests/collision/rx90l-capsules.toml");
-    let on = paper_with(&robot, "floor = 0.0");
-    let off = paper_with(&robot, "floor = 0.0\ncheck = false");
+    // The RX-90L file's link radii make the paper task checked without asking.
+    let on = paper_with("");
+    let off = paper_with("[collision]\ncheck = false");
     assert!(on.scene().is_some() && off.scene().is_none());
     for steps in STEPS {
         let mut group = c.benchmark_group(format!("check/N={steps}"));

@@ -168,8 +168,8 @@ fn report_html_is_offline_and_its_box_sits_in_the_grippers() {
     assert!(html.contains("content=\"default-src 'none'; script-src 'unsafe-inline' data:;"));
     assert_eq!(
         html.matches("<figure><svg role=\"img\"").count(),
-        4 + 4,
-        "four figures, four joint figures"
+        4 + 1 + 4,
+        "four figures, the clearance figure (the RX-90L links are checked), four joint figures"
     );
     assert!(!html.contains("<img"));
     // The numbers are packed: the data block is a few strings, not an array per frame.

@@ -169,13 +169,14 @@ fn the_fixture_page_draws_the_gantry_and_no_contact() {
         [2.2, 0.3, 0.805, 0.0, 0.0, 0.0, 1.0]
     );
     assert_eq!(data["contacts"].as_array().unwrap().len(), 0);
-    // No link geometry in this task's robot files: no link frames to pack.
-    assert!(data.get("links").is_none());
+    // The RX-90L file's link capsules: their frames are packed.
+    assert!(data.get("links").is_some());
 }
 
 #[test]
 fn a_page_without_a_check_has_no_bodies() {
-    let task = load_task(&repo().join("tasks/two-arms-bar.toml")).unwrap();
+    // The Panda's URDF has no collision geometry, and the task asks for no check.
+    let task = load_task(&repo().join("tasks/two-pandas-tray.toml")).unwrap();
     let data = page_data(&task, 10);
     assert_eq!(data["bodies"].as_array().unwrap().len(), 0);
     assert_eq!(data["contacts"].as_array().unwrap().len(), 0);
