@@ -86,7 +86,8 @@ def test_collision_keys_of_a_checked_task(cli):
     assert hit.summary["collisions"], "the -hit task collides on purpose"
     first = hit.summary["collisions"][0]
     assert set(first) == {"a", "b", "t_first", "t_last", "depth_max_m"}
-    unchecked = coop.load_task(TASKS / "two-arms-bar.toml").plan(steps=10, mode="newton")
+    # The Panda URDF has no collision geometry and the task asks for no check.
+    unchecked = coop.load_task(TASKS / "two-pandas-tray.toml").plan(steps=10, mode="newton")
     assert unchecked.summary["collisions"] is None
     assert unchecked.summary["min_clearance_m"] is None
 
